@@ -1,0 +1,46 @@
+"""gearpair: nonlinear dynamics of gear pairs with backlash and periodic mesh stiffness.
+
+The model is eq. 2 of Theodossiades & Natsiavas, J. Sound Vib. 229(2), 2000:
+``u'' + 2ζu' + w(t)g(u) = f(t)``. Public API::
+
+    from gearpair import GearPair, preset, simulate, steady_state
+
+Names load on first use, so the command line starts without compiling anything.
+"""
+
+from importlib import import_module
+
+__version__ = "0.1.0"
+
+_EXPORTS = {
+    "GearPair": "model",
+    "PhysicalScales": "model",
+    "StiffnessWarning": "model",
+    "preset": "presets",
+    "PRESETS": "presets",
+    "load_config": "config",
+    "ConfigError": "config",
+    "simulate": "integrate",
+    "IntegrationError": "integrate",
+    "steady_state": "steady_state",
+    "motion_type": "steady_state",
+    "Trajectory": "results",
+    "SteadyState": "results",
+    "Crossings": "results",
+    "MotionType": "results",
+    "Status": "results",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name):
+    if name in _EXPORTS:
+        value = getattr(import_module(f".{_EXPORTS[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'gearpair' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(list(globals()) + __all__)

@@ -1,0 +1,393 @@
+"""Adaptive DOP853 integration of paper eq. 2 that restarts exactly at every u = ±1 crossing.
+
+One call integrates ``n_periods`` whole forcing periods starting at forcing time ``t0``,
+then an optional partial period of length ``tail``. Steps are clipped so that each one
+ends exactly at a period boundary: the stroboscopic (Poincaré) points at ``t0 + kT`` are
+step ends, not interpolated. Inside a step the solution may leave its region; the
+continuous extension (order 7) locates the first exit, the step is redone to end there,
+and the next region is chosen from the sign of u' (or of u'' when grazing).
+
+Time inside the kernel is ``t0 + e`` with ``e`` in [0, T] measured from the start of the
+current period: the forcing is T-periodic, so the argument of the cosines stays small
+however long the run, and no accuracy is lost to large t.
+"""
+
+import math
+
+import numpy as np
+
+from ._jit import jit
+from .rhs import rhs, stiffness_and_force
+from .tableau import (
+    A,
+    B,
+    C,
+    D,
+    E3,
+    E5,
+    ERROR_EXPONENT,
+    MAX_FACTOR,
+    MIN_FACTOR,
+    N_STAGES,
+    N_STAGES_DENSE,
+    ORDER_DENSE,
+    SAFETY,
+)
+
+# Status codes; their messages live in gearpair.results.Status.
+SUCCESS = 0
+MAX_STEPS = 1
+STEP_TOO_SMALL = 2
+NOT_FINITE = 3
+CHATTERING = 4
+
+# Counters returned in ``stats``.
+N_COUNTERS = 5
+STEPS, REJECTED, RHS_EVALS, CROSSINGS, DENSE = range(N_COUNTERS)
+
+# A crossing is located to this fraction of a step (about 1e-14 of T for typical steps).
+_ROOT_XTOL = 1e-14
+_MAX_ROOT_ITER = 60
+# Crossings closer together than this (in time) count as zero-length segments.
+_ZERO_SEGMENT = 1e-13
+_MAX_ZERO_SEGMENTS = 8
+
+
+@jit
+def region_of(u, v, acc):
+    """Region entered from state (u, v): by position, on a boundary by velocity, if grazing by acceleration."""
+    if u > 1.0:
+        return 1
+    if u < -1.0:
+        return -1
+    if -1.0 < u < 1.0:
+        return 0
+    direction = v
+    if abs(v) <= 1e-10 * max(1.0, abs(acc)):
+        direction = acc
+    if u == 1.0:
+        return 1 if direction > 0.0 else 0
+    return -1 if direction < 0.0 else 0
+
+
+@jit
+def _step(t, y, f_old, h, region, par, harm, K, ytmp, y_new, f_new, sc, rtol, atol):
+    """One DOP853 step from (t, y); fills K[0..12], y_new, f_new and returns the error norm."""
+    n = y.shape[0]
+    K[0, :] = f_old
+    for s in range(1, N_STAGES):
+        for i in range(n):
+            acc = 0.0
+            for j in range(s):
+                acc += A[s, j] * K[j, i]
+            ytmp[i] = y[i] + h * acc
+        rhs(t + C[s] * h, ytmp, region, par, harm, K[s])
+    for i in range(n):
+        acc = 0.0
+        for j in range(N_STAGES):
+            acc += B[j] * K[j, i]
+        y_new[i] = y[i] + h * acc
+    rhs(t + h, y_new, region, par, harm, f_new)
+    K[N_STAGES, :] = f_new
+    # Hairer's blended 5th/3rd-order error estimate.
+    err5 = 0.0
+    err3 = 0.0
+    for i in range(n):
+        sc[i] = atol + rtol * max(abs(y[i]), abs(y_new[i]))
+        e5 = 0.0
+        e3 = 0.0
+        for j in range(N_STAGES + 1):
+            e5 += E5[j] * K[j, i]
+            e3 += E3[j] * K[j, i]
+        err5 += (e5 / sc[i]) ** 2
+        err3 += (e3 / sc[i]) ** 2
+    if err5 == 0.0 and err3 == 0.0:
+        return 0.0
+    return abs(h) * err5 / math.sqrt((err5 + 0.01 * err3) * n)
+
+
+@jit
+def _dense(t, y, y_new, f_old, f_new, h, region, par, harm, K, ytmp, F):
+    """Coefficients F of the order-7 continuous extension of the last step (3 extra evaluations)."""
+    n = y.shape[0]
+    for s in range(N_STAGES + 1, N_STAGES_DENSE):
+        for i in range(n):
+            acc = 0.0
+            for j in range(s):
+                acc += A[s, j] * K[j, i]
+            ytmp[i] = y[i] + h * acc
+        rhs(t + C[s] * h, ytmp, region, par, harm, K[s])
+    for i in range(n):
+        dy = y_new[i] - y[i]
+        F[0, i] = dy
+        F[1, i] = h * f_old[i] - dy
+        F[2, i] = 2.0 * dy - h * (f_new[i] + f_old[i])
+        for m in range(ORDER_DENSE - 3):
+            acc = 0.0
+            for j in range(N_STAGES_DENSE):
+                acc += D[m, j] * K[j, i]
+            F[3 + m, i] = h * acc
+
+
+@jit
+def _dense_component(F, y, theta, i):
+    """Component i of the continuous extension at fraction theta of the step."""
+    acc = 0.0
+    for m in range(ORDER_DENSE - 1, -1, -1):
+        acc += F[m, i]
+        acc *= theta if m % 2 == 0 else 1.0 - theta
+    return y[i] + acc
+
+
+@jit
+def _dense_root(F, y, i, target, lo, hi, f_lo, f_hi):
+    """Root of dense component i minus target in [lo, hi] (bracketing; Illinois regula falsi)."""
+    side = 0
+    for _ in range(_MAX_ROOT_ITER):
+        if hi - lo <= _ROOT_XTOL:
+            break
+        mid = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
+        if not (lo < mid < hi):
+            mid = 0.5 * (lo + hi)
+        f_mid = _dense_component(F, y, mid, i) - target
+        if f_mid == 0.0:
+            return mid
+        if (f_mid > 0.0) == (f_hi > 0.0):
+            hi, f_hi = mid, f_mid
+            if side == 1:
+                f_lo *= 0.5
+            side = 1
+        else:
+            lo, f_lo = mid, f_mid
+            if side == -1:
+                f_hi *= 0.5
+            side = -1
+    # Return the end that is still inside the region, so the redone step never overshoots.
+    return lo
+
+
+@jit
+def _exit_target(region, u):
+    """The boundary that u has crossed, leaving ``region``, or 0.0 if u is still inside."""
+    if region == 1:
+        return 1.0 if u < 1.0 else 0.0
+    if region == -1:
+        return -1.0 if u > -1.0 else 0.0
+    if u > 1.0:
+        return 1.0
+    if u < -1.0:
+        return -1.0
+    return 0.0
+
+
+@jit
+def _grow(arr, size):
+    if size < arr.shape[0]:
+        return arr
+    bigger = np.empty(2 * arr.shape[0], dtype=arr.dtype)
+    bigger[: arr.shape[0]] = arr
+    return bigger
+
+
+@jit
+def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps, h0, t_eval):
+    """Integrate eq. 2 from state ``y0`` at forcing time ``t0``.
+
+    Parameters
+    ----------
+    y0 : (2,) or (6,) array
+        (u, v), optionally followed by the row-major state transition matrix.
+    t0 : float
+        Forcing time of the start; w and f are evaluated at ``t0 + elapsed``.
+    n_periods : int
+        Whole forcing periods T = 2π/Ω to integrate.
+    tail : float
+        A further partial period in [0, T) after them.
+    t_eval : (M,) sorted array
+        Elapsed times (from the start) at which to sample the state by dense output.
+
+    Returns
+    -------
+    status, y_end, strobe (n_periods + 1, n), u_min, u_max (per period, n_periods + 1 with the
+    tail), samples (M, n), crossing_t (elapsed), crossing_b (±1), crossing_v, stats, h_last
+    """
+    n = y0.shape[0]
+    T = 2.0 * math.pi / par[1]
+    strobe = np.empty((n_periods + 1, n))
+    u_min = np.full(n_periods + 1, np.inf)
+    u_max = np.full(n_periods + 1, -np.inf)
+    samples = np.full((t_eval.shape[0], n), np.nan)
+    cross_t = np.empty(64)
+    cross_b = np.empty(64)
+    cross_v = np.empty(64)
+    n_cross = 0
+    stats = np.zeros(N_COUNTERS, dtype=np.int64)
+
+    K = np.empty((N_STAGES_DENSE, n))
+    F = np.empty((ORDER_DENSE, n))
+    y = y0.copy()
+    y_new = np.empty(n)
+    y_try = np.empty(n)
+    f_old = np.empty(n)
+    f_new = np.empty(n)
+    f_try = np.empty(n)
+    ytmp = np.empty(n)
+    sc = np.empty(n)
+
+    w, f = stiffness_and_force(t0, par, harm)
+    region = region_of(y[0], y[1], f - 2.0 * par[0] * y[1])
+    rhs(t0, y, region, par, harm, f_old)
+    stats[RHS_EVALS] += 1
+    h = h0 if h0 > 0.0 else 0.01 * T
+    strobe[0, :] = y
+    i_eval = 0
+    status = SUCCESS
+    zero_segments = 0
+
+    for period in range(n_periods + 1):
+        e_end = T if period < n_periods else tail
+        if period == n_periods and tail <= 0.0:
+            u_min = u_min[:n_periods]
+            u_max = u_max[:n_periods]
+            break
+        base = period * T  # elapsed time at the start of this period
+        e = 0.0
+        u_min[period] = min(u_min[period], y[0])
+        u_max[period] = max(u_max[period], y[0])
+        while e < e_end:
+            if stats[STEPS] + stats[REJECTED] >= max_steps:
+                status = MAX_STEPS
+                break
+            last = False
+            h_try = h
+            if e + h_try >= e_end:
+                h_try = e_end - e
+                last = True
+            if h_try < 1e-14 * T and not last:
+                status = STEP_TOO_SMALL
+                break
+            err = _step(t0 + e, y, f_old, h_try, region, par, harm, K, ytmp, y_new, f_new, sc, rtol, atol)
+            stats[RHS_EVALS] += N_STAGES
+            if not math.isfinite(err):
+                err = np.inf
+            if err > 1.0:
+                stats[REJECTED] += 1
+                h = h_try * max(MIN_FACTOR, SAFETY * err**ERROR_EXPONENT)
+                continue
+            factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR, SAFETY * err**ERROR_EXPONENT)
+            if not last or factor < 1.0:
+                h = h_try * factor
+            stats[STEPS] += 1
+
+            # Does u leave the region inside this step? u is monotone between extrema of u,
+            # i.e. between sign changes of v, so only the first monotone piece that ends
+            # outside can hold the first exit.
+            have_dense = False
+            theta_m = -1.0
+            u_m = 0.0
+            if (y[1] > 0.0) != (y_new[1] > 0.0) and y[1] != 0.0 and y_new[1] != 0.0:
+                _dense(t0 + e, y, y_new, f_old, f_new, h_try, region, par, harm, K, ytmp, F)
+                stats[RHS_EVALS] += N_STAGES_DENSE - N_STAGES - 1
+                stats[DENSE] += 1
+                have_dense = True
+                theta_m = _dense_root(F, y, 1, 0.0, 0.0, 1.0, y[1], y_new[1])
+                u_m = _dense_component(F, y, theta_m, 0)
+            theta_x = -1.0
+            target = 0.0
+            if theta_m > 0.0:
+                target = _exit_target(region, u_m)
+                if target != 0.0:
+                    theta_x = _dense_root(F, y, 0, target, 0.0, theta_m, y[0] - target, u_m - target)
+                else:
+                    target = _exit_target(region, y_new[0])
+                    if target != 0.0:
+                        theta_x = _dense_root(F, y, 0, target, theta_m, 1.0, u_m - target, y_new[0] - target)
+            else:
+                target = _exit_target(region, y_new[0])
+                if target != 0.0:
+                    if not have_dense:
+                        _dense(t0 + e, y, y_new, f_old, f_new, h_try, region, par, harm, K, ytmp, F)
+                        stats[RHS_EVALS] += N_STAGES_DENSE - N_STAGES - 1
+                        stats[DENSE] += 1
+                        have_dense = True
+                    theta_x = _dense_root(F, y, 0, target, 0.0, 1.0, y[0] - target, y_new[0] - target)
+
+            h_done = h_try
+            if target != 0.0:
+                # Redo the step to end on the boundary: the full 8th-order step, not the
+                # interpolant, carries the state across. One Newton correction in time then
+                # puts u on the boundary to rounding.
+                h_done = theta_x * h_try
+                if h_done > _ZERO_SEGMENT * T:
+                    _step(t0 + e, y, f_old, h_done, region, par, harm, K, ytmp, y_try, f_try, sc, rtol, atol)
+                    stats[RHS_EVALS] += N_STAGES
+                    zero_segments = 0
+                else:
+                    h_done = 0.0
+                    y_try[:] = y
+                    f_try[:] = f_old
+                    zero_segments += 1
+                    if zero_segments > _MAX_ZERO_SEGMENTS:
+                        status = CHATTERING
+                        break
+                if y_try[1] != 0.0:
+                    dt = (y_try[0] - target) / y_try[1]
+                    if abs(dt) < 0.5 * max(h_done, _ZERO_SEGMENT * T):
+                        h_done -= dt
+                        for i in range(n):
+                            y_try[i] -= dt * f_try[i]
+                y_try[0] = target
+                last = False
+                if theta_m > 0.0 and theta_m < theta_x:
+                    u_min[period] = min(u_min[period], u_m)
+                    u_max[period] = max(u_max[period], u_m)
+            elif theta_m > 0.0:
+                u_min[period] = min(u_min[period], u_m)
+                u_max[period] = max(u_max[period], u_m)
+
+            # Dense samples falling inside the part of the step actually taken.
+            while i_eval < t_eval.shape[0] and t_eval[i_eval] <= base + e + h_done:
+                if not have_dense:
+                    _dense(t0 + e, y, y_new, f_old, f_new, h_try, region, par, harm, K, ytmp, F)
+                    stats[RHS_EVALS] += N_STAGES_DENSE - N_STAGES - 1
+                    stats[DENSE] += 1
+                    have_dense = True
+                theta = (t_eval[i_eval] - base - e) / h_try
+                for i in range(n):
+                    samples[i_eval, i] = _dense_component(F, y, max(theta, 0.0), i)
+                i_eval += 1
+
+            if target != 0.0:
+                e += h_done
+                y[:] = y_try
+                w, f = stiffness_and_force(t0 + e, par, harm)
+                region = region_of(y[0], y[1], f - 2.0 * par[0] * y[1])
+                rhs(t0 + e, y, region, par, harm, f_old)
+                stats[RHS_EVALS] += 1
+                stats[CROSSINGS] += 1
+                cross_t = _grow(cross_t, n_cross)
+                cross_b = _grow(cross_b, n_cross)
+                cross_v = _grow(cross_v, n_cross)
+                cross_t[n_cross] = base + e
+                cross_b[n_cross] = target
+                cross_v[n_cross] = y[1]
+                n_cross += 1
+            else:
+                e = e_end if last else e + h_try
+                y[:] = y_new
+                f_old[:] = f_new
+            u_min[period] = min(u_min[period], y[0])
+            u_max[period] = max(u_max[period], y[0])
+            if not math.isfinite(y[0]) or not math.isfinite(y[1]):
+                status = NOT_FINITE
+                break
+        if status != SUCCESS:
+            break
+        if period < n_periods:
+            strobe[period + 1, :] = y
+    if status != SUCCESS:
+        strobe = strobe[: period + 1]
+        u_min = u_min[: period + 1]
+        u_max = u_max[: period + 1]
+    return (status, y, strobe, u_min, u_max, samples, cross_t[:n_cross].copy(),
+            cross_b[:n_cross].copy(), cross_v[:n_cross].copy(), stats, h)

@@ -1,0 +1,47 @@
+"""Right-hand side of paper eq. 2 in one region of the backlash, with variational equations.
+
+In region ``r`` (+1: u >= 1, 0: |u| < 1, -1: u <= -1) the equation is linear,
+``u'' + 2 zeta u' + k_r w(t) (u - r) = f(t)`` with k_r = 1 in contact and 0 in free flight,
+so each region's right-hand side is smooth: the integrator never evaluates one across u = ±1.
+
+Parameters are packed as ``par = [zeta, omega, f0]`` and ``harm = [p, q, a, b]`` (shape
+``(4, H)``): w(t) = 1 + Σ p_n cos nΩt + q_n sin nΩt, f(t) = f0 + Σ a_n cos nΩt + b_n sin nΩt.
+A state of length 6 carries the state transition matrix Φ (row-major) after (u, v).
+"""
+
+import math
+
+from ._jit import jit
+
+
+@jit
+def stiffness_and_force(t, par, harm):
+    """w(t) and f(t); the harmonics n >= 2 by the angle-addition recurrence (one cos, one sin)."""
+    c1 = math.cos(par[1] * t)
+    s1 = math.sin(par[1] * t)
+    w = 1.0
+    f = par[2]
+    cn = c1
+    sn = s1
+    for n in range(harm.shape[1]):
+        w += harm[0, n] * cn + harm[1, n] * sn
+        f += harm[2, n] * cn + harm[3, n] * sn
+        cn, sn = cn * c1 - sn * s1, sn * c1 + cn * s1
+    return w, f
+
+
+@jit
+def rhs(t, y, region, par, harm, out):
+    """Write dy/dt of region ``region`` at time ``t`` into ``out``."""
+    w, f = stiffness_and_force(t, par, harm)
+    k = w if region != 0 else 0.0
+    two_zeta = 2.0 * par[0]
+    out[0] = y[1]
+    out[1] = f - two_zeta * y[1] - k * (y[0] - region)
+    if y.shape[0] == 6:
+        # dΦ/dt = J Φ with J = [[0, 1], [-k w, -2ζ]]: the Jacobian of this region only,
+        # because the saltation matrix at u = ±1 is the identity (g is continuous).
+        out[2] = y[4]
+        out[3] = y[5]
+        out[4] = -k * y[2] - two_zeta * y[4]
+        out[5] = -k * y[3] - two_zeta * y[5]

@@ -1,0 +1,162 @@
+"""Frozen result types. They hold data only: saving lives in :mod:`gearpair.io`, plots in
+:mod:`gearpair.plotting`, and both take these objects as they are."""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .model import GearPair
+
+
+class Status(enum.Enum):
+    """How an integration ended; the value is the message shown to the user."""
+
+    SUCCESS = "integration reached the final time"
+    MAX_STEPS = "stopped: the maximum number of steps was reached before the final time (raise max_steps)"
+    STEP_TOO_SMALL = "stopped: the step size fell below 1e-14 of the forcing period"
+    NOT_FINITE = "stopped: the state became infinite or NaN"
+    CHATTERING = "stopped: more than 8 crossings of u = ±1 at one instant (chattering)"
+
+    @property
+    def ok(self) -> bool:
+        return self is Status.SUCCESS
+
+
+# Kernel status codes, in the order of gearpair._kernels.integrator.
+STATUS_BY_CODE = (Status.SUCCESS, Status.MAX_STEPS, Status.STEP_TOO_SMALL,
+                  Status.NOT_FINITE, Status.CHATTERING)
+
+
+class MotionType(enum.Enum):
+    """The paper's classification of steady motions (sect. 3) by where u goes."""
+
+    I = "I"  # noqa: E741 - the paper's name: stays in contact, no impacts
+    II = "II"  # single-sided impacts
+    III = "III"  # double-sided impacts
+    IV = "IV"  # never touches: |u| < 1 throughout
+
+
+@dataclass(frozen=True)
+class Crossings:
+    """Crossings of the backlash boundaries u = ±1.
+
+    Attributes
+    ----------
+    t : ndarray
+        Crossing times (the paper's time t, origin of eq. 2).
+    boundary : ndarray of int
+        +1 or -1: which boundary u = ±1 was crossed.
+    velocity : ndarray
+        u' at the crossing (its sign says the direction).
+    """
+
+    t: np.ndarray
+    boundary: np.ndarray
+    velocity: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.t.shape[0])
+
+    def between(self, start: float, stop: float) -> Crossings:
+        """The crossings with start <= t < stop."""
+        keep = (self.t >= start) & (self.t < stop)
+        return Crossings(self.t[keep], self.boundary[keep], self.velocity[keep])
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A direct integration of paper eq. 2: a transient, then a sampled window.
+
+    Attributes
+    ----------
+    model : GearPair
+    t, u, v : ndarray
+        Dense-output samples over the window (time t, displacement u, velocity u').
+    poincare_t : ndarray
+        Times of the Poincaré (stroboscopic) points, t = (phase + 2πk)/Ω, one per sampled period.
+    poincare : ndarray, shape (periods, 2)
+        (u, u') at those times: the end of each sampled period.
+    period_u_min, period_u_max : ndarray
+        min and max of u over each sampled period, found on the dense output (not just at
+        step ends), so a contact between Poincaré points is never missed.
+    crossings : Crossings
+        Every crossing of u = ±1 from t = 0 on, transient included.
+    t_end : float
+    y_end : ndarray
+        Final time and state (u, u').
+    transient, periods : int
+        Forcing periods integrated before and during the window.
+    phase : float
+        Poincaré phase Ωt mod 2π of the section, in radians.
+    rtol, atol : float
+    stats : dict
+        steps, rejected, rhs_evals, crossings, dense (continuous extensions built).
+    status : Status
+    """
+
+    model: GearPair
+    t: np.ndarray
+    u: np.ndarray
+    v: np.ndarray
+    poincare_t: np.ndarray
+    poincare: np.ndarray
+    period_u_min: np.ndarray
+    period_u_max: np.ndarray
+    crossings: Crossings
+    t_end: float
+    y_end: np.ndarray
+    transient: int
+    periods: int
+    phase: float
+    rtol: float
+    atol: float
+    stats: dict = field(default_factory=dict)
+    status: Status = Status.SUCCESS
+
+    @property
+    def message(self) -> str:
+        return self.status.value
+
+    @property
+    def window_start(self) -> float:
+        """Time at which the sampled window begins."""
+        return self.poincare_t[0] - self.model.period if self.poincare_t.size else self.t_end
+
+
+@dataclass(frozen=True)
+class SteadyState:
+    """What a window of a trajectory says about its steady state.
+
+    Attributes
+    ----------
+    period : int or None
+        Smallest n (in forcing periods) with the Poincaré sequence n-periodic to ``tol``
+        over the whole window; None when no n up to ``max_period`` is.
+    type : MotionType or None
+        Motion type of the periodic motion; None when not periodic.
+    u_max, u_min, amplitude : float
+        Over the window, from the dense output; amplitude = (u_max - u_min) / 2.
+    deviation : float
+        max_k |P_{k+n} - P_k| for the reported period, or for the best candidate n when not
+        periodic: how far the window is from settled.
+    best_period : int
+        The candidate n with the smallest deviation.
+    tol : float
+        Absolute tolerance the periodicity was judged with.
+    """
+
+    period: int | None
+    type: MotionType | None
+    u_max: float
+    u_min: float
+    amplitude: float
+    deviation: float
+    best_period: int
+    tol: float
+
+    @property
+    def periodic(self) -> bool:
+        return self.period is not None

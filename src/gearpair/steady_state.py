@@ -1,0 +1,77 @@
+"""Steady state of a direct integration: period of the Poincaré sequence and motion type."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .results import MotionType, SteadyState, Trajectory
+
+__all__ = ["steady_state", "motion_type"]
+
+
+def motion_type(u_min: float, u_max: float) -> MotionType:
+    """The paper's motion type (sect. 3) from the extremes of u over a period.
+
+    I: always in contact (u >= 1, or u <= -1 under a negative mean load); II: one-sided
+    impacts (contact on one side only, and free flight); III: two-sided impacts
+    (u > 1 and u < -1 both reached); IV: never in contact (|u| <= 1).
+    """
+    if u_min >= 1.0 or u_max <= -1.0:
+        return MotionType.I
+    touches_upper = u_max > 1.0
+    touches_lower = u_min < -1.0
+    if touches_upper and touches_lower:
+        return MotionType.III
+    if touches_upper or touches_lower:
+        return MotionType.II
+    return MotionType.IV
+
+
+def steady_state(trajectory: Trajectory, *, max_period: int = 32, tol: float = 1e-6) -> SteadyState:
+    """Period and motion type of the window of ``trajectory``.
+
+    The Poincaré sequence P_k is called n-periodic when max_k |P_{k+n} - P_k| <= tol * scale
+    over the whole window (scale = max(1, max |P|)), with the window holding at least two
+    repetitions (2n points). The smallest such n is the period. Near a period doubling the
+    sequence settles slowly; then no n passes, the period is None and ``deviation`` says
+    how far the best candidate was from settled. A claim of periodicity is never made from
+    a window that has not settled.
+
+    Parameters
+    ----------
+    trajectory : Trajectory
+    max_period : int
+        Largest period tried (at most half the window).
+    tol : float
+        Relative tolerance on the Poincaré points.
+    """
+    if not trajectory.status.ok:
+        raise ValueError(f"trajectory did not finish: {trajectory.message}")
+    if not isinstance(max_period, int) or max_period < 1:
+        raise ValueError(f"max_period must be an integer >= 1, got {max_period!r}")
+    if not tol > 0.0:
+        raise ValueError(f"tol must be > 0, got {tol!r}")
+    P = trajectory.poincare
+    scale = max(1.0, float(np.max(np.abs(P))))
+    abs_tol = tol * scale
+    best_n, best_dev = 1, np.inf
+    period = None
+    for n in range(1, min(max_period, P.shape[0] // 2) + 1):
+        dev = float(np.max(np.linalg.norm(P[n:] - P[:-n], axis=1)))
+        if dev < best_dev:
+            best_n, best_dev = n, dev
+        if dev <= abs_tol:
+            period, best_n, best_dev = n, n, dev
+            break
+    u_min = float(np.min(trajectory.period_u_min))
+    u_max = float(np.max(trajectory.period_u_max))
+    return SteadyState(
+        period=period,
+        type=motion_type(u_min, u_max) if period is not None else None,
+        u_max=u_max,
+        u_min=u_min,
+        amplitude=0.5 * (u_max - u_min),
+        deviation=best_dev,
+        best_period=best_n,
+        tol=abs_tol,
+    )
