@@ -71,9 +71,61 @@ def region_of(u, v, acc):
 
 
 @jit
-def _step(t, y, f_old, h, region, par, harm, K, ytmp, y_new, f_new, sc, rtol, atol):
+def _step_uv(t, y, f_old, h, region, par, harm, K, y_new, f_new, rtol, atol):
+    """_step for the plain state (u, v): stage sums kept in registers, ~1.5x faster."""
+    K[0, 0] = f_old[0]
+    K[0, 1] = f_old[1]
+    two_zeta = 2.0 * par[0]
+    for s in range(1, N_STAGES):
+        du = 0.0
+        dv = 0.0
+        for j in range(s):
+            du += A[s, j] * K[j, 0]
+            dv += A[s, j] * K[j, 1]
+        u = y[0] + h * du
+        v = y[1] + h * dv
+        w, f = stiffness_and_force(t + C[s] * h, par, harm)
+        K[s, 0] = v
+        K[s, 1] = f - two_zeta * v - (w * (u - region) if region != 0 else 0.0)
+    du = 0.0
+    dv = 0.0
+    for j in range(N_STAGES):
+        du += B[j] * K[j, 0]
+        dv += B[j] * K[j, 1]
+    y_new[0] = y[0] + h * du
+    y_new[1] = y[1] + h * dv
+    rhs(t + h, y_new, region, par, harm, f_new)
+    K[N_STAGES, 0] = f_new[0]
+    K[N_STAGES, 1] = f_new[1]
+    return _error_norm(y, y_new, K, h, rtol, atol)
+
+
+@jit
+def _error_norm(y, y_new, K, h, rtol, atol):
+    """Hairer's blended 5th/3rd-order error estimate of DOP853, in the weighted RMS norm."""
+    n = y.shape[0]
+    err5 = 0.0
+    err3 = 0.0
+    for i in range(n):
+        sc = atol + rtol * max(abs(y[i]), abs(y_new[i]))
+        e5 = 0.0
+        e3 = 0.0
+        for j in range(N_STAGES + 1):
+            e5 += E5[j] * K[j, i]
+            e3 += E3[j] * K[j, i]
+        err5 += (e5 / sc) ** 2
+        err3 += (e3 / sc) ** 2
+    if err5 == 0.0 and err3 == 0.0:
+        return 0.0
+    return abs(h) * err5 / math.sqrt((err5 + 0.01 * err3) * n)
+
+
+@jit
+def _step(t, y, f_old, h, region, par, harm, K, ytmp, y_new, f_new, rtol, atol):
     """One DOP853 step from (t, y); fills K[0..12], y_new, f_new and returns the error norm."""
     n = y.shape[0]
+    if n == 2:
+        return _step_uv(t, y, f_old, h, region, par, harm, K, y_new, f_new, rtol, atol)
     K[0, :] = f_old
     for s in range(1, N_STAGES):
         for i in range(n):
@@ -89,21 +141,7 @@ def _step(t, y, f_old, h, region, par, harm, K, ytmp, y_new, f_new, sc, rtol, at
         y_new[i] = y[i] + h * acc
     rhs(t + h, y_new, region, par, harm, f_new)
     K[N_STAGES, :] = f_new
-    # Hairer's blended 5th/3rd-order error estimate.
-    err5 = 0.0
-    err3 = 0.0
-    for i in range(n):
-        sc[i] = atol + rtol * max(abs(y[i]), abs(y_new[i]))
-        e5 = 0.0
-        e3 = 0.0
-        for j in range(N_STAGES + 1):
-            e5 += E5[j] * K[j, i]
-            e3 += E3[j] * K[j, i]
-        err5 += (e5 / sc[i]) ** 2
-        err3 += (e3 / sc[i]) ** 2
-    if err5 == 0.0 and err3 == 0.0:
-        return 0.0
-    return abs(h) * err5 / math.sqrt((err5 + 0.01 * err3) * n)
+    return _error_norm(y, y_new, K, h, rtol, atol)
 
 
 @jit
@@ -232,7 +270,6 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
     f_new = np.empty(n)
     f_try = np.empty(n)
     ytmp = np.empty(n)
-    sc = np.empty(n)
 
     w, f = stiffness_and_force(t0, par, harm)
     region = region_of(y[0], y[1], f - 2.0 * par[0] * y[1])
@@ -266,7 +303,7 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
             if h_try < 1e-14 * T and not last:
                 status = STEP_TOO_SMALL
                 break
-            err = _step(t0 + e, y, f_old, h_try, region, par, harm, K, ytmp, y_new, f_new, sc, rtol, atol)
+            err = _step(t0 + e, y, f_old, h_try, region, par, harm, K, ytmp, y_new, f_new, rtol, atol)
             stats[RHS_EVALS] += N_STAGES
             if not math.isfinite(err):
                 err = np.inf
@@ -319,7 +356,7 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
                 # puts u on the boundary to rounding.
                 h_done = theta_x * h_try
                 if h_done > _ZERO_SEGMENT * T:
-                    _step(t0 + e, y, f_old, h_done, region, par, harm, K, ytmp, y_try, f_try, sc, rtol, atol)
+                    _step(t0 + e, y, f_old, h_done, region, par, harm, K, ytmp, y_try, f_try, rtol, atol)
                     stats[RHS_EVALS] += N_STAGES
                     zero_segments = 0
                 else:

@@ -6,8 +6,24 @@ the last digit on the same problem. The arrays become compile-time constants of 
 kernels that use them.
 """
 
+import importlib.util
+import os
+
 import numpy as np
-from scipy.integrate._ivp import dop853_coefficients as _published
+
+
+def _load_published():
+    # The coefficient file imports only numpy; loading it by path skips the import of
+    # scipy.integrate as a whole (0.7 s), which the kernels never use.
+    scipy_dir = importlib.util.find_spec("scipy").submodule_search_locations[0]
+    path = os.path.join(scipy_dir, "integrate", "_ivp", "dop853_coefficients.py")
+    spec = importlib.util.spec_from_file_location("_dop853_coefficients", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+_published = _load_published()
 
 N_STAGES = _published.N_STAGES  # 12 stages for the 8th-order step
 N_STAGES_DENSE = _published.N_STAGES_EXTENDED  # 16: three extra stages for dense output

@@ -1,0 +1,88 @@
+"""Forcing periods simulated per second: gearpair against scipy solve_ivp restarted at events.
+
+Both integrate paper eq. 2 with DOP853 at the same tolerances from the same state, in this
+process; scipy is the careful user's script (tests/scipy_reference.py: region-by-region
+right-hand sides, terminal events on u = ±1, restart at each). gearpair is measured warm;
+its first call in the process (numba cache load) and a cold compile (fresh cache, in a
+subprocess) are reported separately.
+
+Run:  python benchmarks/bench_simulate.py [--scipy-periods N] [--periods N] [--no-cold]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from gearpair import preset, simulate  # noqa: E402
+from tests.scipy_reference import solve_reference_model  # noqa: E402
+
+CASES = {
+    "Fig. 10, Ω = 0.2205 (chaotic, many impacts)": ("fig10", 0.2205),
+    "Fig. 5, Ω = 0.61 (period-1, type II)": ("fig5", 0.61),
+}
+RTOL = 1e-9
+ATOL = 1e-9
+
+
+def best_of(fn, repeat):
+    best = float("inf")
+    for _ in range(repeat):
+        t = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t)
+    return best, out
+
+
+def cold_compile_seconds() -> float:
+    """Time of the first simulate() in a fresh process with an empty numba cache."""
+    code = ("import time; t = time.perf_counter(); from gearpair import preset, simulate; "
+            "simulate(preset('fig5'), transient=0, periods=1); print(time.perf_counter() - t)")
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    return float(out.stdout.strip().splitlines()[-1])
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--periods", type=int, default=2000, help="periods per gearpair run")
+    parser.add_argument("--scipy-periods", type=int, default=40, help="periods per scipy run")
+    parser.add_argument("--no-cold", action="store_true", help="skip the cold-compile measurement")
+    args = parser.parse_args()
+
+    t = time.perf_counter()
+    simulate(preset("fig5"), transient=0, periods=1)
+    first_call = time.perf_counter() - t
+    print(f"gearpair first call in this process (import + numba cache load): {first_call:.2f} s")
+    if not args.no_cold:
+        print(f"gearpair cold compile (empty numba cache, fresh process):       {cold_compile_seconds():.2f} s")
+    print(f"rtol = {RTOL:g}, atol = {ATOL:g}, DOP853 in both\n")
+    print(f"{'case':46s} {'gearpair per s':>15s} {'scipy per s':>12s} {'ratio':>8s} {'|Δy| after scipy run':>22s}")
+    for label, (name, omega) in CASES.items():
+        model = preset(name, omega=omega)
+        n = args.periods
+        dt, _ = best_of(lambda: simulate(model, 0.0, 0.0, transient=n - 1, periods=1, samples_per_period=0,
+                                         rtol=RTOL, atol=ATOL), 3)
+        ours = n / dt
+        m = args.scipy_periods
+        dt_ref, ref = best_of(lambda: solve_reference_model(model, 0.0, 0.0, m * model.period,
+                                                            rtol=RTOL, atol=ATOL), 1)
+        theirs = m / dt_ref
+        same = simulate(model, 0.0, 0.0, transient=m - 1, periods=1, samples_per_period=0, rtol=RTOL, atol=ATOL)
+        diff = max(abs(same.y_end[0] - ref.u), abs(same.y_end[1] - ref.v))
+        print(f"{label:46s} {ours:15.0f} {theirs:12.1f} {ours / theirs:7.0f}x {diff:22.2e}")
+    print("\n|Δy|: the two final states after the scipy run's length; chaotic growth makes it "
+          "large for Fig. 10 over long runs even when both are accurate.")
+
+
+if __name__ == "__main__":
+    main()

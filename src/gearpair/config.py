@@ -1,0 +1,195 @@
+"""Read a gear-pair model and simulation options from a TOML file.
+
+Schema
+------
+Exactly one of the three model tables ``[paper]``, ``[model]`` and ``[physical]`` must be
+present; ``[simulate]`` is optional.  No other tables or top-level keys are allowed.
+
+``[paper]`` -- the small-parameter form of eq. (4), passed to `GearPair.paper`:
+    ``eps``, ``f0``, ``f1``, ``omega`` (numbers, required); exactly one of ``mu`` and ``zeta``
+    (number); optional ``theta`` (number, rad), ``eps_n`` and ``f_n`` (arrays of numbers,
+    Fig. 12 forms; their first entries must equal ``eps`` and ``f1``).
+
+``[model]`` -- the normalized eq. (2) directly, passed to `GearPair`:
+    ``zeta``, ``omega`` (numbers, required); optional ``f0`` (number) and ``stiffness_cos``,
+    ``stiffness_sin``, ``forcing_cos``, ``forcing_sin`` (arrays of numbers, harmonics n = 1, 2, ...).
+
+``[physical]`` -- dimensional data of eq. (1) in SI units, passed to `GearPair.physical`:
+    ``J1``, ``J2``, ``R1``, ``R2``, ``k0``, ``c``, ``b``, ``omega_mesh`` (numbers, required);
+    optional ``M1``, ``M2`` (numbers) and ``k_cos``, ``k_sin``, ``M1_cos``, ``M1_sin``, ``M2_cos``,
+    ``M2_sin``, ``e_cos``, ``e_sin`` (arrays of numbers).
+
+``[simulate]`` -- options for the integrator, returned as a dict of the keys present:
+    ``u0``, ``v0`` (initial state), ``transient`` (periods discarded), ``rtol``, ``atol``,
+    ``poincare_phase`` (numbers); ``periods`` (periods recorded) and ``samples_per_period``
+    (integers).  Only their types are checked here; the integrator checks their values.
+
+A number may be written as a TOML integer or float; booleans are not numbers.
+
+Example
+-------
+::
+
+    [paper]
+    eps = 0.03
+    mu = 0.8
+    f0 = 0.3
+    f1 = 2.5
+    omega = 0.61
+
+    [simulate]
+    u0 = 1.5
+    periods = 200
+"""
+
+from __future__ import annotations
+
+import datetime
+import os
+import tomllib
+
+from gearpair.model import GearPair
+
+__all__ = ["ConfigError", "load_config"]
+
+_NUMBER = "a number"
+_NUMBERS = "an array of numbers"
+_INTEGER = "an integer"
+
+_PHYSICAL_NUMBERS = ("J1", "J2", "R1", "R2", "k0", "c", "b", "omega_mesh", "M1", "M2")
+_PHYSICAL_ARRAYS = ("k_cos", "k_sin", "M1_cos", "M1_sin", "M2_cos", "M2_sin", "e_cos", "e_sin")
+
+# Table name -> {key: expected kind}; key order is the order error messages list them in.
+_SCHEMA: dict[str, dict[str, str]] = {
+    "paper": {
+        **dict.fromkeys(("eps", "f0", "f1", "omega", "mu", "zeta", "theta"), _NUMBER),
+        **dict.fromkeys(("eps_n", "f_n"), _NUMBERS),
+    },
+    "model": {
+        **dict.fromkeys(("zeta", "omega", "f0"), _NUMBER),
+        **dict.fromkeys(("stiffness_cos", "stiffness_sin", "forcing_cos", "forcing_sin"), _NUMBERS),
+    },
+    "physical": {**dict.fromkeys(_PHYSICAL_NUMBERS, _NUMBER), **dict.fromkeys(_PHYSICAL_ARRAYS, _NUMBERS)},
+    "simulate": {
+        **dict.fromkeys(("u0", "v0", "transient", "rtol", "atol", "poincare_phase"), _NUMBER),
+        **dict.fromkeys(("periods", "samples_per_period"), _INTEGER),
+    },
+}
+_REQUIRED = {
+    "paper": ("eps", "f0", "f1", "omega"),
+    "model": ("zeta", "omega"),
+    "physical": ("J1", "J2", "R1", "R2", "k0", "c", "b", "omega_mesh"),
+}
+_BUILDERS = {"paper": GearPair.paper, "model": GearPair, "physical": GearPair.physical}
+
+
+class ConfigError(ValueError):
+    """A configuration file cannot be read or does not follow the schema; the message is one line."""
+
+
+def _toml_type(value) -> str:
+    # Ordered so bool is reported before int and datetime before date (subclass relations).
+    names = (
+        (bool, "boolean"), (int, "integer"), (float, "float"), (str, "string"), (list, "array"),
+        (dict, "table"), (datetime.datetime, "datetime"), (datetime.date, "date"), (datetime.time, "time"),
+    )
+    return next((name for kind, name in names if isinstance(value, kind)), type(value).__name__)
+
+
+def _is_number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _convert(path: str, table: str, key: str, kind: str, value):
+    """Check ``value`` against ``kind`` and return it as the Python type the model expects."""
+    if kind == _NUMBER and _is_number(value):
+        return float(value)
+    if kind == _INTEGER and isinstance(value, int) and not isinstance(value, bool):
+        return value
+    if kind == _NUMBERS and isinstance(value, list) and all(map(_is_number, value)):
+        return tuple(float(v) for v in value)
+    got = _toml_type(value)
+    if kind == _NUMBERS and isinstance(value, list):
+        bad = sorted({_toml_type(v) for v in value if not _is_number(v)})
+        got = "an array containing " + ", ".join(bad)
+    raise ConfigError(f"{path}: [{table}] {key} must be {kind}, got {got}")
+
+
+def _read(path: str) -> dict:
+    try:
+        with open(path, "rb") as file:
+            return tomllib.load(file)
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: file not found") from None
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read file: {exc.strerror or exc}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{path}: malformed TOML: {' '.join(str(exc).split())}") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"{path}: malformed TOML: not UTF-8 ({exc.reason} at byte {exc.start})") from None
+
+
+def load_config(path: str | os.PathLike) -> tuple[GearPair, dict]:
+    """Read a model and simulation options from a TOML file (schema in the module docstring).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML file.
+
+    Returns
+    -------
+    model : GearPair
+        Built from whichever of ``[paper]``, ``[model]`` and ``[physical]`` the file holds.
+    options : dict
+        The ``[simulate]`` keys present, numbers as floats and counts as ints; empty if the table
+        is absent.
+
+    Raises
+    ------
+    ConfigError
+        With a one-line message starting with the file name, if the file is missing, unreadable
+        or malformed, has an unknown table or key, a value of the wrong type, a missing required
+        key, not exactly one model table, or parameters the model rejects.
+    """
+    path = os.fspath(path)
+    document = _read(path)
+    allowed_tables = ", ".join(f"[{name}]" for name in _SCHEMA)
+    for name, table in document.items():
+        if name not in _SCHEMA:
+            if isinstance(table, dict):
+                raise ConfigError(f"{path}: unknown table [{name}]; allowed tables: {allowed_tables}")
+            raise ConfigError(
+                f"{path}: unknown top-level key '{name}'; keys belong in one of the tables {allowed_tables}"
+            )
+        if not isinstance(table, dict):
+            raise ConfigError(f"{path}: [{name}] must be a table, got {_toml_type(table)}")
+        schema = _SCHEMA[name]
+        for key in table:
+            if key not in schema:
+                raise ConfigError(
+                    f"{path}: unknown key '{key}' in [{name}]; allowed keys: {', '.join(schema)}"
+                )
+
+    model_tables = [name for name in _BUILDERS if name in document]
+    if len(model_tables) != 1:
+        found = ", ".join(f"[{name}]" for name in model_tables) or "none"
+        raise ConfigError(
+            f"{path}: exactly one model table of [paper], [model], [physical] is required, found {found}"
+        )
+    (form,) = model_tables
+    missing = [key for key in _REQUIRED[form] if key not in document[form]]
+    if missing:
+        raise ConfigError(f"{path}: [{form}] is missing required key(s): {', '.join(missing)}")
+
+    def converted(table: str) -> dict:
+        schema = _SCHEMA[table]
+        return {key: _convert(path, table, key, schema[key], v) for key, v in document.get(table, {}).items()}
+
+    kwargs = converted(form)
+    options = converted("simulate")
+    try:
+        model = _BUILDERS[form](**kwargs)
+    except (ValueError, TypeError) as exc:
+        raise ConfigError(f"{path}: [{form}] {' '.join(str(exc).split())}") from exc
+    return model, options
