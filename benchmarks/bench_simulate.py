@@ -55,7 +55,7 @@ def cold_compile_seconds() -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--periods", type=int, default=2000, help="periods per gearpair run")
-    parser.add_argument("--scipy-periods", type=int, default=40, help="periods per scipy run")
+    parser.add_argument("--scipy-periods", type=int, default=30, help="periods per scipy run (best of 3)")
     parser.add_argument("--no-cold", action="store_true", help="skip the cold-compile measurement")
     args = parser.parse_args()
 
@@ -66,22 +66,25 @@ def main() -> None:
     if not args.no_cold:
         print(f"gearpair cold compile (empty numba cache, fresh process):       {cold_compile_seconds():.2f} s")
     print(f"rtol = {RTOL:g}, atol = {ATOL:g}, DOP853 in both\n")
-    print(f"{'case':46s} {'gearpair per s':>15s} {'scipy per s':>12s} {'ratio':>8s} {'|Δy| after scipy run':>22s}")
+    print(f"{'case':46s} {'gearpair per s':>15s} {'(long run)':>11s} {'scipy per s':>12s} {'ratio':>7s} {'|Δy|':>9s}")
     for label, (name, omega) in CASES.items():
         model = preset(name, omega=omega)
-        n = args.periods
-        dt, _ = best_of(lambda: simulate(model, 0.0, 0.0, transient=n - 1, periods=1, samples_per_period=0,
-                                         rtol=RTOL, atol=ATOL), 3)
-        ours = n / dt
+
+        def ours(n):
+            return simulate(model, 0.0, 0.0, transient=n - 1, periods=1, samples_per_period=0, rtol=RTOL, atol=ATOL)
+
         m = args.scipy_periods
+        # The same span from rest for both: the ratio compares equal work.
+        dt_same, same = best_of(lambda: ours(m), 20)
+        dt_long, _ = best_of(lambda: ours(args.periods), 3)
         dt_ref, ref = best_of(lambda: solve_reference_model(model, 0.0, 0.0, m * model.period,
-                                                            rtol=RTOL, atol=ATOL), 1)
-        theirs = m / dt_ref
-        same = simulate(model, 0.0, 0.0, transient=m - 1, periods=1, samples_per_period=0, rtol=RTOL, atol=ATOL)
+                                                            rtol=RTOL, atol=ATOL), 3)
         diff = max(abs(same.y_end[0] - ref.u), abs(same.y_end[1] - ref.v))
-        print(f"{label:46s} {ours:15.0f} {theirs:12.1f} {ours / theirs:7.0f}x {diff:22.2e}")
-    print("\n|Δy|: the two final states after the scipy run's length; chaotic growth makes it "
-          "large for Fig. 10 over long runs even when both are accurate.")
+        print(f"{label:46s} {m / dt_same:15.0f} {args.periods / dt_long:11.0f} {m / dt_ref:12.1f} "
+              f"{dt_ref / dt_same:6.0f}x {diff:9.1e}")
+    print(f"\nratio: scipy time / gearpair time over the same {args.scipy_periods} periods from rest. "
+          f"long run: gearpair over {args.periods} periods.\n|Δy|: difference of the two final states; "
+          "the Fig. 10 motion is chaotic, so it grows from rounding level whatever the accuracy.")
 
 
 if __name__ == "__main__":

@@ -181,3 +181,14 @@ def test_max_steps_gives_a_status_not_a_number():
 def test_bad_arguments_are_refused_by_name(kwargs, match):
     with pytest.raises(ValueError, match=match):
         simulate(preset("fig5"), **kwargs)
+
+
+def test_stage_phase_series_matches_libm():
+    # The step evaluates the forcing phase by a Taylor series on |x| <= 1 (see
+    # rhs.cos_sin_small); its truncation error is below 1/20! ≈ 4e-19, so only rounding
+    # (a few ulp) may separate it from libm.
+    from gearpair._kernels.rhs import cos_sin_small
+
+    for x in np.linspace(-1.0, 1.0, 2001):
+        c, s = cos_sin_small(x)
+        assert abs(c - math.cos(x)) <= 4e-16 and abs(s - math.sin(x)) <= 4e-16

@@ -125,14 +125,12 @@ def save_trajectory(trajectory: Trajectory, path: str | Path) -> Path:
 
     window = trajectory.crossings.between(trajectory.window_start, math.inf)
     with netcdf_file(path, "w") as nc:
-        for key, value in model_document(trajectory.model).items():
-            if key != "paper":
-                setattr(nc, key, np.asarray(value, dtype=float) if isinstance(value, list) else value)
-        for key, value in (trajectory.model.paper or {}).items():
-            setattr(nc, f"paper_{key}", value)
-        nc.transient = trajectory.transient
-        nc.periods = trajectory.periods
-        nc.phase = trajectory.phase
+        # Attributes as float64 arrays: scipy would store a bare Python float as float32.
+        attributes = {k: v for k, v in model_document(trajectory.model).items() if k != "paper"}
+        attributes |= {f"paper_{k}": v for k, v in (trajectory.model.paper or {}).items() if v is not None}
+        attributes |= {"transient": trajectory.transient, "periods": trajectory.periods, "phase": trajectory.phase}
+        for key, value in attributes.items():
+            setattr(nc, key, np.atleast_1d(np.asarray(value, dtype=np.float64)))
         nc.createDimension("time", len(trajectory.t))
         nc.createDimension("section", trajectory.poincare.shape[0])
         nc.createDimension("crossing", len(window))

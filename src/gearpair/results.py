@@ -38,6 +38,9 @@ class MotionType(enum.Enum):
     III = "III"  # double-sided impacts
     IV = "IV"  # never touches: |u| < 1 throughout
 
+    def __str__(self) -> str:
+        return self.value
+
 
 @dataclass(frozen=True)
 class Crossings:

@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 from ._jit import jit
-from .rhs import rhs, stiffness_and_force
+from .rhs import cos_sin_small, harmonic_sums, rhs, stiffness_and_force
 from .tableau import (
     A,
     B,
@@ -72,32 +72,59 @@ def region_of(u, v, acc):
 
 @jit
 def _step_uv(t, y, f_old, h, region, par, harm, K, y_new, f_new, rtol, atol):
-    """_step for the plain state (u, v): stage sums kept in registers, ~1.5x faster."""
+    """_step for the plain state (u, v): stage sums and the error estimate kept in
+    registers, 1.5x faster than the generic loops."""
     K[0, 0] = f_old[0]
     K[0, 1] = f_old[1]
     two_zeta = 2.0 * par[0]
-    for s in range(1, N_STAGES):
+    k = 1.0 if region != 0 else 0.0
+    u0 = y[0]
+    v0 = y[1]
+    omega_h = par[1] * h
+    small = abs(omega_h) <= 1.0
+    c0 = math.cos(par[1] * t)
+    s0 = math.sin(par[1] * t)
+    for s in range(1, N_STAGES + 1):
         du = 0.0
         dv = 0.0
         for j in range(s):
             du += A[s, j] * K[j, 0]
             dv += A[s, j] * K[j, 1]
-        u = y[0] + h * du
-        v = y[1] + h * dv
-        w, f = stiffness_and_force(t + C[s] * h, par, harm)
+        u = u0 + h * du
+        v = v0 + h * dv
+        if small:
+            cx, sx = cos_sin_small(C[s] * omega_h)
+            w, f = harmonic_sums(c0 * cx - s0 * sx, s0 * cx + c0 * sx, par, harm)
+        else:
+            w, f = stiffness_and_force(t + C[s] * h, par, harm)
         K[s, 0] = v
-        K[s, 1] = f - two_zeta * v - (w * (u - region) if region != 0 else 0.0)
+        K[s, 1] = f - two_zeta * v - k * w * (u - region)
+    # Row N_STAGES of A is B and C[N_STAGES] = 1: the last stage is f(t + h, y_new).
     du = 0.0
     dv = 0.0
     for j in range(N_STAGES):
         du += B[j] * K[j, 0]
         dv += B[j] * K[j, 1]
-    y_new[0] = y[0] + h * du
-    y_new[1] = y[1] + h * dv
-    rhs(t + h, y_new, region, par, harm, f_new)
-    K[N_STAGES, 0] = f_new[0]
-    K[N_STAGES, 1] = f_new[1]
-    return _error_norm(y, y_new, K, h, rtol, atol)
+    y_new[0] = u0 + h * du
+    y_new[1] = v0 + h * dv
+    f_new[0] = K[N_STAGES, 0]
+    f_new[1] = K[N_STAGES, 1]
+    e5u = 0.0
+    e5v = 0.0
+    e3u = 0.0
+    e3v = 0.0
+    for j in range(N_STAGES + 1):
+        e5u += E5[j] * K[j, 0]
+        e5v += E5[j] * K[j, 1]
+        e3u += E3[j] * K[j, 0]
+        e3v += E3[j] * K[j, 1]
+    su = atol + rtol * max(abs(u0), abs(y_new[0]))
+    sv = atol + rtol * max(abs(v0), abs(y_new[1]))
+    err5 = (e5u / su) ** 2 + (e5v / sv) ** 2
+    err3 = (e3u / su) ** 2 + (e3v / sv) ** 2
+    if err5 == 0.0 and err3 == 0.0:
+        return 0.0
+    return abs(h) * err5 / math.sqrt((err5 + 0.01 * err3) * 2.0)
 
 
 @jit
@@ -276,6 +303,9 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
     rhs(t0, y, region, par, harm, f_old)
     stats[RHS_EVALS] += 1
     h = h0 if h0 > 0.0 else 0.01 * T
+    # Last accepted step in each region (index region + 1): contact needs shorter steps than
+    # free flight, so a step carried across a crossing would mostly be rejected.
+    h_region = np.full(3, np.inf)
     strobe[0, :] = y
     i_eval = 0
     status = SUCCESS
@@ -315,6 +345,7 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
             if not last or factor < 1.0:
                 h = h_try * factor
             stats[STEPS] += 1
+            h_region[region + 1] = h_try
 
             # Does u leave the region inside this step? u is monotone between extrema of u,
             # i.e. between sign changes of v, so only the first monotone piece that ends
@@ -399,6 +430,7 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
                 y[:] = y_try
                 w, f = stiffness_and_force(t0 + e, par, harm)
                 region = region_of(y[0], y[1], f - 2.0 * par[0] * y[1])
+                h = min(h, h_region[region + 1])
                 rhs(t0 + e, y, region, par, harm, f_old)
                 stats[RHS_EVALS] += 1
                 stats[CROSSINGS] += 1

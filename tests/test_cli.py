@@ -1,0 +1,146 @@
+"""The command line: its JSON interface, its files, and one-line refusals of bad input."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from gearpair.cli import main
+
+FAST = ["--transient", "60", "--periods", "8"]
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_json_document_has_the_documented_fields(capsys):
+    code, out, err = run(capsys, "simulate", "--json", "--u0", "1.5", *FAST)
+    assert code == 0, err
+    doc = json.loads(out)
+    for key in ("period", "type", "u_max", "u_min", "amplitude", "poincare", "stats", "status", "message",
+                "deviation", "best_period", "model", "final_state"):
+        assert key in doc
+    assert doc["period"] == 1 and doc["type"] == "I"
+    assert doc["amplitude"] == pytest.approx((doc["u_max"] - doc["u_min"]) / 2)
+    assert len(doc["poincare"]) == 8 and all(len(p) == 2 for p in doc["poincare"])
+    assert doc["stats"]["steps"] > 0
+    assert doc["model"]["paper"]["f0"] == 0.3
+
+
+def test_paper_flags_override_the_preset(capsys):
+    code, out, _ = run(capsys, "simulate", "--json", "--omega", "1.2", "--f0", "0.75", *FAST)
+    doc = json.loads(out)
+    assert code == 0
+    assert doc["model"]["omega"] == 1.2 and doc["model"]["f0"] == 0.75
+
+
+def test_csv_netcdf_and_plot_are_written(capsys, tmp_path):
+    csv_path, nc_path, png = tmp_path / "a.csv", tmp_path / "a.nc", tmp_path / "a.png"
+    code, _, err = run(capsys, "simulate", *FAST, "--samples-per-period", "16", "--out", str(csv_path),
+                       "--plot", str(png))
+    assert code == 0, err
+    data = np.loadtxt(csv_path, delimiter=",", skiprows=1)
+    assert data.shape == (8 * 16, 3)
+    assert csv_path.read_text().splitlines()[0] == "t,u,v"
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+    code, _, err = run(capsys, "simulate", *FAST, "--phase", "1.0", "--out", str(nc_path))
+    assert code == 0, err
+    from scipy.io import netcdf_file
+
+    with netcdf_file(nc_path, "r", mmap=False) as nc:
+        assert nc.variables["poincare_u"].shape == (8,)
+        t = nc.variables["poincare_t"][:].copy()
+        omega = float(nc.omega)
+    # Section points lie at Ωt = 1 + 2πk exactly.
+    assert np.allclose(np.mod(omega * t - 1.0 + np.pi, 2 * np.pi) - np.pi, 0.0, atol=1e-12)
+
+
+def test_physical_config_reports_metres(capsys, tmp_path):
+    cfg = tmp_path / "gear.toml"
+    cfg.write_text(
+        "[physical]\nJ1 = 0.002\nJ2 = 0.004\nR1 = 0.03\nR2 = 0.045\nk0 = 3.0e8\nc = 200.0\n"
+        "b = 5e-5\nomega_mesh = 6000.0\nk_cos = [6.0e7]\nM1 = 60.0\nM1_cos = [10.0]\n"
+    )
+    code, out, err = run(capsys, "simulate", "--config", str(cfg), "--json", *FAST)
+    assert code == 0, err
+    doc = json.loads(out)
+    assert doc["physical"]["x_max_m"] == pytest.approx(5e-5 * doc["u_max"])
+
+
+def _bad_toml(tmp_path, text):
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    return str(path)
+
+
+BAD_INPUT = [
+    (["--zeta", "nan"], "zeta"),
+    (["--zeta", "-0.1"], "zeta"),
+    (["--omega", "0"], "omega"),
+    (["--omega", "-1"], "omega"),
+    (["--periods", "-3"], "periods"),
+    (["--transient", "-1"], "transient"),
+    (["--f1", "abc"], "--f1"),
+    (["--out", "result.txt"], "--out"),
+    (["--preset", "fig99"], "fig99"),
+]
+
+
+@pytest.mark.parametrize("argv, word", BAD_INPUT)
+def test_bad_input_gets_one_line_status_2_and_writes_nothing(capsys, tmp_path, argv, word):
+    out_file, plot = tmp_path / "o.csv", tmp_path / "p.png"
+    outputs = [] if "--out" in argv else ["--out", str(out_file), "--plot", str(plot)]
+    # FAST first: the flag under test comes later and wins.
+    code, out, err = run(capsys, "simulate", *FAST, *outputs, *argv)
+    assert code == 2
+    assert out == ""
+    assert len(err.strip().splitlines()) == 1 and word in err
+    assert not out_file.exists() and not plot.exists()
+
+
+@pytest.mark.parametrize(
+    "text, word",
+    [
+        ("[paper]\neps = 0.03\nmu = 0.8\nf0 = 0.3\nf1 = 2.5\nomega = 0.61\nspeed = 3\n", "speed"),
+        ("[paper\neps = 0.03\n", "bad.toml"),
+        ("[model]\nzeta = 0.02\nomega = 'fast'\n", "omega"),
+        ("[model]\nzeta = 0.02\nomega = 0.5\n[simulate]\nperiods = -4\n", "periods"),
+    ],
+)
+def test_bad_config_files(capsys, tmp_path, text, word):
+    plot = tmp_path / "p.png"
+    code, out, err = run(capsys, "simulate", "--config", _bad_toml(tmp_path, text), "--plot", str(plot))
+    assert code == 2 and out == ""
+    assert len(err.strip().splitlines()) == 1 and word in err
+    assert not plot.exists()
+
+
+def test_missing_config_and_mixed_sources(capsys, tmp_path):
+    code, _, err = run(capsys, "simulate", "--config", str(tmp_path / "none.toml"))
+    assert code == 2 and "none.toml" in err
+    cfg = _bad_toml(tmp_path, "[model]\nzeta = 0.02\nomega = 0.5\n")
+    code, _, err = run(capsys, "simulate", "--config", cfg, "--eps", "0.1")
+    assert code == 2 and "--eps" in err
+
+
+def test_solver_failure_exits_1_with_its_message(capsys):
+    code, out, err = run(capsys, "simulate", "--max-steps", "20", *FAST)
+    assert code == 1 and out == ""
+    assert "maximum number of steps" in err
+
+
+def test_real_process_exit_status_and_fast_start():
+    # A real process: exit status 2 and a single stderr line, no traceback.
+    proc = subprocess.run([sys.executable, "-m", "gearpair", "simulate", "--omega", "-1"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert proc.stderr.strip() == "gearpair: error: omega must be finite and > 0, got -1.0"
+    # --help must not pay for numba or matplotlib: the CLI module imports neither.
+    probe = "import sys, gearpair.cli; print(any(m in sys.modules for m in ('numba', 'matplotlib', 'scipy')))"
+    assert subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True).stdout.strip() == "False"
