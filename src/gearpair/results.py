@@ -163,3 +163,156 @@ class SteadyState:
     @property
     def periodic(self) -> bool:
         return self.period is not None
+
+
+@dataclass(frozen=True)
+class PeriodicOrbit:
+    """One n-periodic motion of eq. 2 with its Floquet multipliers.
+
+    Attributes
+    ----------
+    model : GearPair
+    u0, v0 : float
+        State on the orbit at the section phase (Ωt = ``phase`` mod 2π).
+    period : int
+        n: the orbit closes after n forcing periods.
+    phase : float
+        Section phase in radians.
+    type : MotionType or None
+    u_max, u_min, amplitude : float
+        Over one period of the orbit (dense output); amplitude = (u_max - u_min) / 2.
+    crossing_times : ndarray
+        Times in [0, nT) after the section at which u crosses ±1.
+    crossing_boundaries : ndarray of int
+    multipliers : ndarray of complex, shape (2,)
+        Eigenvalues of the monodromy matrix, largest modulus first.
+    monodromy : ndarray, shape (2, 2)
+    converged : bool
+    message : str
+    iterations : int
+    residual : float
+        |φ(nT; y) - y| at the returned state.
+    method : str
+        "exact" for shooting, else the approximate method's name.
+    """
+
+    model: GearPair
+    u0: float
+    v0: float
+    period: int
+    phase: float
+    type: MotionType | None
+    u_max: float
+    u_min: float
+    amplitude: float
+    crossing_times: np.ndarray
+    crossing_boundaries: np.ndarray
+    multipliers: np.ndarray
+    monodromy: np.ndarray
+    converged: bool
+    message: str
+    iterations: int
+    residual: float
+    method: str = "exact"
+
+    @property
+    def omega(self) -> float:
+        return self.model.omega
+
+    @property
+    def stable(self) -> bool:
+        """All multipliers strictly inside the unit circle."""
+        return bool(np.all(np.abs(self.multipliers) < 1.0))
+
+
+@dataclass(frozen=True)
+class SpecialPoint:
+    """A point of interest on a branch.
+
+    kind : "fold" (a multiplier through +1), "period_doubling" (through -1), "grazing"
+        (the motion type changes: min or max u through ±1), "endpoint".
+    index : int
+        Position on the branch (the point just before the event).
+    value : float
+        Parameter value, located between branch points.
+    detail : str
+        E.g. "type II -> III" for a grazing.
+    """
+
+    kind: str
+    index: int
+    value: float
+    detail: str = ""
+
+
+@dataclass(frozen=True)
+class Branch:
+    """A curve of periodic motions against one parameter, stored as columns.
+
+    Every array has one entry per point along the branch (in continuation order, so the
+    parameter may go back and forth around folds).
+
+    Attributes
+    ----------
+    parameter : str
+        Name of the varied parameter ("omega", "f0", ...).
+    values : ndarray
+        Its values.
+    u_max, u_min, amplitude : ndarray
+    types : tuple of MotionType or None
+    stable : ndarray of bool
+    multipliers : ndarray of complex, shape (N, 2)
+        Empty (shape (N, 0)) for methods that give eigenvalues of another kind.
+    period : int
+        n of the motions.
+    method : str
+        "exact", "analytic", "linear", "duffing" or "pwl".
+    states : ndarray, shape (N, 2)
+        (u, u') on the section, where the method provides it (NaN otherwise).
+    special_points : tuple of SpecialPoint
+    message : str
+        Why the branch ended.
+    """
+
+    parameter: str
+    values: np.ndarray
+    u_max: np.ndarray
+    u_min: np.ndarray
+    amplitude: np.ndarray
+    types: tuple
+    stable: np.ndarray
+    multipliers: np.ndarray
+    period: int
+    method: str
+    states: np.ndarray
+    special_points: tuple = ()
+    message: str = ""
+
+    def __len__(self) -> int:
+        return int(self.values.shape[0])
+
+
+@dataclass(frozen=True)
+class ResponseDiagram:
+    """All branches found over a parameter range, with optional direct-integration dots.
+
+    Attributes
+    ----------
+    model : GearPair
+        The model at the start of the range (the varied parameter changes along it).
+    parameter : str
+    start, stop : float
+    branches : tuple of Branch
+    method : str
+    overlay : dict or None
+        Direct-integration results to plot as dots: arrays "values", "u_max", "u_min",
+        "amplitude" (and "period").
+    """
+
+    model: GearPair
+    parameter: str
+    start: float
+    stop: float
+    branches: tuple
+    method: str
+    overlay: dict | None = None

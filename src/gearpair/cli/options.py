@@ -1,0 +1,81 @@
+"""Options shared by the commands: the model, the integration, the outputs."""
+
+from __future__ import annotations
+
+import argparse
+
+# Model parameters in the paper's form (eq. 4) and the simulate options, by flag.
+PAPER_FLAGS = ("eps", "mu", "zeta", "f0", "f1", "theta", "omega")
+SIMULATE_FLAGS = ("u0", "v0", "transient", "periods", "phase", "samples_per_period", "rtol", "atol", "max_steps")
+# Keys of a config file's [simulate] table that the simulate() keyword spells differently.
+_CONFIG_ALIASES = {"poincare_phase": "phase"}
+
+
+class UsageError(Exception):
+    """Bad command-line input: reported in one line, exit status 2."""
+
+
+class Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line (UsageError), not usage text."""
+
+    def error(self, message):
+        raise UsageError(f"{self.prog}: {message}")
+
+
+def add_model_options(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_argument_group("model (paper eq. 4; default: the preset's values)")
+    group.add_argument("--preset", help="a parameter set of the paper, by figure (default fig5); see `gearpair presets`")
+    group.add_argument("--config", metavar="FILE", help="TOML file with a [paper], [model] or [physical] table")
+    group.add_argument("--eps", type=float, help="stiffness variation ε: w = 1 + 2ε cos Ωt")
+    group.add_argument("--mu", type=float, help="damping as ζ = εμ")
+    group.add_argument("--zeta", type=float, help="damping ratio ζ directly (instead of --mu)")
+    group.add_argument("--f0", type=float, help="mean load f0")
+    group.add_argument("--f1", type=float, help="forcing amplitude: f = f0 + ε f1 cos(Ωt + θ)")
+    group.add_argument("--theta", type=float, help="forcing phase θ (rad)")
+    group.add_argument("--omega", type=float, help="mesh frequency Ω")
+
+
+def add_integration_options(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_argument_group("integration")
+    group.add_argument("--u0", type=float, help="u at t = 0 (default 0)")
+    group.add_argument("--v0", type=float, help="u' at t = 0 (default 0)")
+    group.add_argument("--transient", type=int, help="forcing periods discarded first (default 400)")
+    group.add_argument("--periods", type=int, help="forcing periods sampled (default 64)")
+    group.add_argument("--phase", type=float, help="Poincaré phase Ωt mod 2π in rad (default 0)")
+    group.add_argument("--samples-per-period", type=int, help="dense samples per period (default 64)")
+    group.add_argument("--rtol", type=float, help="relative tolerance (default 1e-10)")
+    group.add_argument("--atol", type=float, help="absolute tolerance (default 1e-12)")
+    group.add_argument("--max-steps", type=int, help="bound on attempted steps")
+    group.add_argument("--tol", type=float, default=1e-6,
+                       help="relative tolerance for calling the Poincaré sequence periodic (default 1e-6)")
+
+
+def add_output_options(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_argument_group("output")
+    group.add_argument("--json", action="store_true", help="print a JSON document on stdout")
+    group.add_argument("--out", metavar="FILE", help="data file: .csv or .nc (NetCDF)")
+    group.add_argument("--plot", metavar="FILE", help="figure: .png, .pdf or .svg")
+
+
+def model_from_args(args):
+    """The model from --config or --preset, with the command line's parameters applied."""
+    from ..config import load_config
+    from ..presets import DEFAULT_PRESET, preset
+
+    given = {name: getattr(args, name) for name in PAPER_FLAGS if getattr(args, name) is not None}
+    if args.config is not None:
+        if args.preset is not None:
+            raise UsageError("gearpair: --config and --preset cannot be combined")
+        model, options = load_config(args.config)
+        extra = sorted(set(given) - {"omega"})
+        if extra:
+            raise UsageError(f"gearpair: --{extra[0]} cannot be combined with --config (edit the file; only --omega may override it)")
+        if "omega" in given:
+            model = model.replace(omega=given["omega"])
+        return model, {_CONFIG_ALIASES.get(k, k): v for k, v in options.items()}
+    try:
+        return preset(args.preset or DEFAULT_PRESET, **given), {}
+    except TypeError as exc:  # an override the preset's form does not take
+        raise UsageError(f"gearpair: {exc}") from exc
+
+

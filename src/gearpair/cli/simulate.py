@@ -1,0 +1,73 @@
+"""``gearpair simulate``: direct integration and the steady state of its window."""
+
+from __future__ import annotations
+
+import sys
+
+from .options import (SIMULATE_FLAGS, UsageError, add_integration_options, add_model_options,
+                      add_output_options, model_from_args)
+
+
+def register(sub) -> None:
+    parser = sub.add_parser(
+        "simulate",
+        help="integrate eq. 2 and report the steady state",
+        description="Integrate u'' + 2ζu' + w(t)g(u) = f(t), restarting exactly at every u = ±1, "
+        "then report the period, motion type and extremes of the sampled window.",
+    )
+    add_model_options(parser)
+    add_integration_options(parser)
+    add_output_options(parser)
+    parser.set_defaults(run=run)
+
+
+def run(args) -> int:
+    import json
+
+    from ..integrate import simulate
+    from ..io import check_data_path, save_trajectory, simulation_document
+    from ..plotting import check_plot_path
+    from ..steady_state import steady_state
+
+    if args.out is not None:
+        check_data_path(args.out)
+    if args.plot is not None:
+        check_plot_path(args.plot)
+    model, options = model_from_args(args)
+    options.update({k: getattr(args, k) for k in SIMULATE_FLAGS if getattr(args, k) is not None})
+    if args.plot is not None and options.get("samples_per_period", 1) == 0:
+        raise UsageError("gearpair: --plot needs --samples-per-period >= 1")
+    u0 = options.pop("u0", 0.0)
+    v0 = options.pop("v0", 0.0)
+    trajectory = simulate(model, u0, v0, **options)
+    steady = steady_state(trajectory, tol=args.tol) if trajectory.status.ok else None
+    if args.json:
+        print(json.dumps(simulation_document(trajectory, steady), indent=1))
+    if not trajectory.status.ok:
+        print(f"gearpair: {trajectory.message}", file=sys.stderr)
+        return 1
+    if args.out is not None:
+        save_trajectory(trajectory, args.out)
+    if args.plot is not None:
+        from ..plotting import plot_trajectory
+
+        plot_trajectory(trajectory, args.plot, steady)
+    if not args.json:
+        print(_summary(trajectory, steady, args))
+    return 0
+
+
+def _summary(trajectory, steady, args) -> str:
+    m = trajectory.model
+    if steady.periodic:
+        what = f"period-{steady.period} motion of type {steady.type.value}"
+    else:
+        what = (f"not periodic to tol within {trajectory.periods} periods "
+                f"(closest: n = {steady.best_period}, deviation {steady.deviation:.2e})")
+    lines = [
+        f"Ω = {m.omega:.6g}, ζ = {m.zeta:.6g}, f0 = {m.f0:.6g}: {what}",
+        f"u_min = {steady.u_min:.10g}, u_max = {steady.u_max:.10g}, amplitude = {steady.amplitude:.10g}",
+        f"{trajectory.stats['steps']} steps, {trajectory.stats['crossings']} crossings of u = ±1",
+    ]
+    lines += [f"wrote {path}" for path in (args.out, args.plot) if path is not None]
+    return "\n".join(lines)
