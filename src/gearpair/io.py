@@ -143,3 +143,109 @@ def save_trajectory(trajectory: Trajectory, path: str | Path) -> Path:
         nc.createVariable("crossing_boundary", "i", ("crossing",))[:] = window.boundary.astype(np.int32)
         nc.createVariable("crossing_v", "d", ("crossing",))[:] = window.velocity
     return path
+
+
+def _pairs(z) -> list:
+    return [[_number(c.real), _number(c.imag)] for c in np.asarray(z, dtype=complex)]
+
+
+def orbit_document(orbit) -> dict:
+    """The JSON document of ``gearpair orbit --json`` (fields documented in README)."""
+    return {
+        "converged": orbit.converged,
+        "message": orbit.message,
+        "u0": orbit.u0,
+        "v0": orbit.v0,
+        "omega": orbit.omega,
+        "period": orbit.period,
+        "phase": orbit.phase,
+        "type": str(orbit.type) if orbit.type is not None else None,
+        "u_max": _number(orbit.u_max),
+        "u_min": _number(orbit.u_min),
+        "amplitude": _number(orbit.amplitude),
+        "multipliers": _pairs(orbit.multipliers),
+        "stable": orbit.stable if orbit.converged else None,
+        "crossing_times": [float(t) for t in orbit.crossing_times],
+        "crossing_boundaries": [int(b) for b in orbit.crossing_boundaries],
+        "iterations": orbit.iterations,
+        "residual": _number(orbit.residual),
+        "model": model_document(orbit.model),
+    }
+
+
+def response_document(diagram) -> dict:
+    """The JSON document of ``gearpair response --json`` (fields documented in README)."""
+    name = diagram.parameter
+    branches = []
+    for branch in diagram.branches:
+        points = []
+        for k in range(len(branch)):
+            point = {
+                name: float(branch.values[k]),
+                "u_max": _number(branch.u_max[k]),
+                "u_min": _number(branch.u_min[k]),
+                "amplitude": _number(branch.amplitude[k]),
+                "type": str(branch.types[k]) if branch.types[k] is not None else None,
+                "stable": bool(branch.stable[k]),
+            }
+            if branch.multipliers.shape[1]:
+                point["multipliers"] = _pairs(branch.multipliers[k])
+            if np.all(np.isfinite(branch.states[k])):
+                point["u0"], point["v0"] = float(branch.states[k, 0]), float(branch.states[k, 1])
+            points.append(point)
+        branches.append({
+            "period": branch.period,
+            "method": branch.method,
+            "points": points,
+            "special_points": [{"kind": s.kind, name: s.value, "index": s.index, "detail": s.detail}
+                               for s in branch.special_points],
+            "message": branch.message,
+        })
+    doc = {"parameter": name, "start": diagram.start, "stop": diagram.stop, "method": diagram.method,
+           "branches": branches, "model": model_document(diagram.model)}
+    if diagram.overlay is not None:
+        doc["direct_integration"] = [
+            {name: float(x), "u_max": _number(a), "u_min": _number(b), "amplitude": _number(c),
+             "period": None if not np.isfinite(n) else int(n)}
+            for x, a, b, c, n in zip(*(diagram.overlay[k] for k in ("values", "u_max", "u_min", "amplitude", "period")))
+        ]
+    return doc
+
+
+def save_response(diagram, path: str | Path) -> Path:
+    """Write a response diagram's branches, one row per point (CSV) or as NetCDF variables.
+
+    Columns: branch, period, method, the parameter, u_max, u_min, amplitude, type, stable,
+    |multiplier 1|, |multiplier 2|, u0, v0.
+    """
+    path = check_data_path(path)
+    rows = []
+    for i, b in enumerate(diagram.branches):
+        mods = np.abs(b.multipliers) if b.multipliers.shape[1] else np.full((len(b), 2), np.nan)
+        for k in range(len(b)):
+            rows.append([i, b.period, b.method, float(b.values[k]), float(b.u_max[k]), float(b.u_min[k]),
+                         float(b.amplitude[k]), str(b.types[k]), int(b.stable[k]), float(mods[k, 0]),
+                         float(mods[k, 1]), float(b.states[k, 0]), float(b.states[k, 1])])
+    header = ["branch", "period", "method", diagram.parameter, "u_max", "u_min", "amplitude", "type",
+              "stable", "abs_multiplier_1", "abs_multiplier_2", "u0", "v0"]
+    if path.suffix.lower() == ".csv":
+        with path.open("w", newline="") as fh:
+            writer = csv.writer(fh)
+            writer.writerow(header)
+            writer.writerows(rows)
+        return path
+    from scipy.io import netcdf_file
+
+    with netcdf_file(path, "w") as nc:
+        nc.parameter = diagram.parameter
+        nc.method = diagram.method
+        nc.createDimension("point", len(rows))
+        for j, name in enumerate(header):
+            if name in ("method", "type"):
+                continue
+            kind = "i" if name in ("branch", "period", "stable") else "d"
+            nc.createVariable(name, kind, ("point",))[:] = np.array([r[j] for r in rows], dtype=float)
+        type_codes = {"I": 1, "II": 2, "III": 3, "IV": 4}
+        nc.createVariable("type", "i", ("point",))[:] = np.array([type_codes.get(r[7], 0) for r in rows])
+        nc.type_codes = "0 none, 1 I, 2 II, 3 III, 4 IV"
+    return path

@@ -165,6 +165,17 @@ class SteadyState:
         return self.period is not None
 
 
+# A type IV motion (free flight) has the multiplier 1 exactly: its mean position is free
+# (paper sect. 3.4: B2 is set by the initial conditions). It is stable in Lyapunov's sense,
+# as the paper says, so a multiplier on the unit circle to this tolerance counts as stable.
+NEUTRAL_TOL = 1e-8
+
+
+def is_stable(multipliers) -> np.ndarray:
+    """Stable: every multiplier inside the unit circle (or on it to NEUTRAL_TOL)."""
+    return np.all(np.abs(multipliers) < 1.0 + NEUTRAL_TOL, axis=-1)
+
+
 @dataclass(frozen=True)
 class PeriodicOrbit:
     """One n-periodic motion of eq. 2 with its Floquet multipliers.
@@ -221,8 +232,8 @@ class PeriodicOrbit:
 
     @property
     def stable(self) -> bool:
-        """All multipliers strictly inside the unit circle."""
-        return bool(np.all(np.abs(self.multipliers) < 1.0))
+        """Every multiplier inside the unit circle (a type IV motion's neutral 1 included)."""
+        return bool(is_stable(self.multipliers))
 
 
 @dataclass(frozen=True)
@@ -316,3 +327,4 @@ class ResponseDiagram:
     branches: tuple
     method: str
     overlay: dict | None = None
+

@@ -16,7 +16,7 @@ import sys
 from .options import Parser, UsageError
 
 # The command modules, in the order `gearpair --help` lists them.
-COMMAND_MODULES = ("simulate", "presets")
+COMMAND_MODULES = ("simulate", "periodic", "presets")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,0 +1,141 @@
+"""``gearpair orbit`` and ``gearpair response``: exact periodic motions and their branches."""
+
+from __future__ import annotations
+
+import json
+import sys
+
+from .options import UsageError, add_model_options, add_output_options, model_from_args
+
+METHODS = ("exact", "analytic", "linear", "duffing", "pwl")
+
+
+def register(sub) -> None:
+    orbit = sub.add_parser(
+        "orbit",
+        help="one exact periodic orbit by shooting, with its Floquet multipliers",
+        description="Newton's method on the n-period stroboscopic map from a guess (--u0 --v0), or from "
+        "the end of a direct integration when no guess is given.",
+    )
+    add_model_options(orbit)
+    group = orbit.add_argument_group("orbit")
+    group.add_argument("--u0", type=float, help="guess of u on the section (default: from a simulation)")
+    group.add_argument("--v0", type=float, help="guess of u' on the section (default: from a simulation)")
+    group.add_argument("--period", type=int, help="n in forcing periods (default: the simulation's, or 1)")
+    group.add_argument("--phase", type=float, default=0.0, help="section phase Ωt mod 2π in rad (default 0)")
+    group.add_argument("--transient", type=int, default=400, help="periods of the seeding simulation (default 400)")
+    group.add_argument("--tol", type=float, default=1e-10, help="Newton residual tolerance (default 1e-10)")
+    group.add_argument("--max-iter", type=int, default=40, help="Newton iterations (default 40)")
+    orbit.add_argument("--json", action="store_true", help="print a JSON document on stdout")
+    orbit.set_defaults(run=run_orbit)
+
+    response = sub.add_parser(
+        "response",
+        help="response diagram: every periodic branch over a parameter range",
+        description="Seeds from direct-integration sweeps and a spread of initial conditions, refined by "
+        "shooting and continued by pseudo-arclength continuation; folds, period doublings and grazings marked.",
+    )
+    add_model_options(response)
+    group = response.add_argument_group("range")
+    group.add_argument("--omega-range", nargs=2, type=float, metavar=("START", "STOP"), help="Ω range")
+    group.add_argument("--param", default=None, help="parameter to vary: omega, zeta, f0, eps, mu, f1, theta")
+    group.add_argument("--range", nargs=2, type=float, metavar=("START", "STOP"), dest="param_range",
+                       help="range of --param")
+    group.add_argument("--method", choices=METHODS, default="exact", help="exact (default) or an approximate method")
+    group.add_argument("--sweep-points", type=int, default=24, help="direct-integration seeds per sweep (default 24)")
+    group.add_argument("--max-period", type=int, default=4, help="largest period followed (default 4)")
+    group.add_argument("--quantity", choices=("amplitude", "u_max", "u_min"), default="amplitude",
+                       help="what the plot shows against the parameter (default amplitude)")
+    add_output_options(response)
+    response.set_defaults(run=run_response)
+
+
+def run_orbit(args) -> int:
+    from ..io import orbit_document
+    from ..periodic.shooting import find_orbit
+
+    model, _ = model_from_args(args)
+    if (args.u0 is None) != (args.v0 is None):
+        raise UsageError("gearpair: give both --u0 and --v0, or neither")
+    period = args.period
+    if args.u0 is None:
+        from ..integrate import simulate
+        from ..steady_state import steady_state
+
+        tr = simulate(model, transient=args.transient, periods=64, phase=args.phase, samples_per_period=0,
+                      check=True)
+        guess = tr.poincare[-1]
+        if period is None:
+            s = steady_state(tr)
+            period = s.period or s.best_period
+    else:
+        guess = (args.u0, args.v0)
+    orbit = find_orbit(model, float(guess[0]), float(guess[1]), period=period or 1, phase=args.phase,
+                       tol=args.tol, max_iter=args.max_iter)
+    if args.json:
+        print(json.dumps(orbit_document(orbit), indent=1))
+    if not orbit.converged:
+        print(f"gearpair: {orbit.message}", file=sys.stderr)
+        return 1
+    if not args.json:
+        mu = ", ".join(f"{abs(m):.6g}" for m in orbit.multipliers)
+        print(f"period-{orbit.period} orbit of type {orbit.type}, {'stable' if orbit.stable else 'unstable'}: "
+              f"u0 = {orbit.u0:.12g}, v0 = {orbit.v0:.12g}\n"
+              f"u_min = {orbit.u_min:.10g}, u_max = {orbit.u_max:.10g}, |multipliers| = {mu}; {orbit.message}")
+    return 0
+
+
+def _range(args):
+    if args.omega_range is not None and (args.param_range is not None or args.param not in (None, "omega")):
+        raise UsageError("gearpair: use either --omega-range or --param/--range")
+    if args.omega_range is not None:
+        return "omega", args.omega_range
+    if args.param_range is None:
+        raise UsageError("gearpair: give the range: --omega-range START STOP, or --param NAME --range START STOP")
+    return args.param or "omega", args.param_range
+
+
+def run_response(args) -> int:
+    from ..io import check_data_path, response_document, save_response
+    from ..plotting import check_plot_path
+
+    if args.out is not None:
+        check_data_path(args.out)
+    if args.plot is not None:
+        check_plot_path(args.plot)
+    parameter, (start, stop) = _range(args)
+    model, _ = model_from_args(args)
+    if args.method == "exact":
+        from ..periodic.response import response_diagram
+
+        diagram = response_diagram(model, start, stop, parameter=parameter, sweep_points=args.sweep_points,
+                                   max_period=args.max_period, progress=_progress())
+    else:
+        if parameter != "omega":
+            raise UsageError(f"gearpair: --method {args.method} sweeps omega only")
+        try:
+            from ..periodic import analytic
+        except ImportError as exc:
+            raise UsageError(f"gearpair: --method {args.method} is not available in this version") from exc
+        diagram = analytic.response(model, args.method, start, stop)
+    if args.json:
+        print(json.dumps(response_document(diagram)))
+    if args.out is not None:
+        save_response(diagram, args.out)
+    if args.plot is not None:
+        from ..plotting import plot_response
+
+        plot_response(diagram, args.plot, args.quantity)
+    if not args.json:
+        for i, b in enumerate(diagram.branches):
+            kinds = ", ".join(f"{s.kind} at {s.value:.6g}" for s in b.special_points) or "none"
+            print(f"branch {i}: period {b.period}, {len(b)} points, {parameter} in "
+                  f"[{b.values.min():.6g}, {b.values.max():.6g}]; special points: {kinds}")
+    return 0
+
+
+def _progress():
+    """Stage messages on stderr when it is a terminal; silent otherwise."""
+    if not sys.stderr.isatty():
+        return None
+    return lambda text: print(f"  {text}", file=sys.stderr)

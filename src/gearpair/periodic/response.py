@@ -1,0 +1,225 @@
+"""Response diagrams: every periodic branch found over a parameter range.
+
+Seeds come from direct integration (sweeps up and down the range following the attractor,
+and a spread of initial conditions at a few values), are refined by shooting, and each seed
+not already on a branch is continued both ways across the range. Each period doubling found
+on a branch (n <= 4) seeds the 2n-periodic branch born there. Unstable branches appear
+because they join the stable ones at folds and period doublings.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..integrate import simulate
+from ..model import GearPair
+from ..results import Branch, ResponseDiagram
+from ..steady_state import steady_state
+from .continuation import continuation, join
+from .parameters import check_parameter, parameter_value, with_parameter
+from .shooting import find_orbit, stroboscopic_map
+
+__all__ = ["response_diagram"]
+
+_INITIAL_STATES = ((0.0, 0.0), (1.5, 0.0), (3.0, 0.0), (-1.5, 0.0), (-3.0, 0.0), (0.0, 2.0), (0.0, -2.0))
+
+
+def _check_range(start, stop):
+    for name, value in (("start", start), ("stop", stop)):
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise ValueError(f"range {name} must be a finite number, got {value!r}")
+    if start == stop:
+        raise ValueError(f"range must not be empty: START = STOP = {start!r}")
+
+
+def _on_branch(branch: Branch, model: GearPair, lam: float, states: np.ndarray, phase: float) -> bool:
+    """Whether the orbit with these section points lies on the branch at parameter lam.
+
+    Each crossing of lam by the branch gives an interpolated state; shooting from it finds
+    the branch's own orbit at lam exactly, which is then compared with the seed's points.
+    """
+    v = branch.values
+    scale = 1e-6 * max(1.0, float(np.max(np.abs(states))))
+    for k in range(len(branch) - 1):
+        a, b = v[k], v[k + 1]
+        if (a - lam) * (b - lam) > 0.0 or a == b:
+            continue
+        s = (lam - a) / (b - a)
+        y = branch.states[k] + s * (branch.states[k + 1] - branch.states[k])
+        if np.min(np.linalg.norm(states - y, axis=1)) > 0.1 * max(1.0, float(np.max(np.abs(states)))):
+            continue  # too far for the chord of a continuation step
+        orbit = find_orbit(model, float(y[0]), float(y[1]), period=branch.period, phase=phase)
+        if orbit.converged and np.min(np.linalg.norm(states - [orbit.u0, orbit.v0], axis=1)) < scale:
+            return True
+    return False
+
+
+def _section_points(model, y, period, phase):
+    """The n section points of an n-periodic orbit, starting with y."""
+    points = [np.asarray(y, dtype=float)]
+    for _ in range(period - 1):
+        points.append(stroboscopic_map(model, points[-1], 1, phase)[0])
+    return np.array(points)
+
+
+class _Collector:
+    """Branches found so far, and the rule that keeps a seed only if it is new."""
+
+    def __init__(self, model, parameter, low, high, phase, ds_max, max_points):
+        self.model, self.parameter, self.low, self.high = model, parameter, low, high
+        self.phase, self.ds_max, self.max_points = phase, ds_max, max_points
+        self.branches: list[Branch] = []
+        self.seeds_tried = 0
+        self.found = {}  # (parameter value, period) -> orbits already found there
+
+    def add_seed(self, lam, y, period):
+        self.seeds_tried += 1
+        model = with_parameter(self.model, self.parameter, lam)
+        orbit = find_orbit(model, float(y[0]), float(y[1]), period=period, phase=self.phase)
+        if not orbit.converged:
+            return None
+        # A seed of period n may really have a smaller period (e.g. a 2-periodic seed
+        # that Newton pulled onto a 1-periodic orbit): keep it under its true period.
+        for divisor in range(1, period):
+            if period % divisor == 0:
+                P = stroboscopic_map(model, (orbit.u0, orbit.v0), divisor, self.phase)[0]
+                if np.linalg.norm(P - [orbit.u0, orbit.v0]) < 1e-7 * max(1.0, abs(orbit.u0)):
+                    return None
+        states = _section_points(model, (orbit.u0, orbit.v0), period, self.phase)
+        known = self.found.setdefault((round(lam, 12), period), [])
+        if any(np.min(np.linalg.norm(states - y, axis=1)) < 1e-6 * max(1.0, np.max(np.abs(states)))
+               for y in known):
+            return None
+        known.append(states[0])
+        if any(b.period == period and _on_branch(b, model, lam, states, self.phase) for b in self.branches):
+            return None
+        ds = min(0.01, self.ds_max)
+        halves = [continuation(orbit, self.parameter, (self.low, self.high), direction=d, ds=ds,
+                               ds_max=self.ds_max, max_points=self.max_points) for d in (-1.0, 1.0)]
+        branch = join(*halves)
+        self.branches.append(branch)
+        return branch
+
+
+def response_diagram(model: GearPair, start: float, stop: float, *, parameter: str = "omega",
+                     phase: float = 0.0, sweep_points: int = 24, transient: int = 200,
+                     max_period: int = 4, ds_max: float | None = None, max_points: int = 3000,
+                     progress=None) -> ResponseDiagram:
+    """All periodic branches over ``parameter`` in [start, stop].
+
+    Parameters
+    ----------
+    model : GearPair
+        Its value of ``parameter`` is replaced along the range.
+    start, stop : float
+        The range (either order).
+    parameter : str
+        omega (default), zeta, f0, or eps, mu, f1, theta for a model in the paper's form.
+    phase : float
+        Section phase of the orbits.
+    sweep_points : int
+        Values of the direct-integration sweeps that seed the branches.
+    transient : int
+        Forcing periods each sweep point integrates before its steady state is read.
+    max_period : int
+        Largest period n of seeds kept and of period-doubled branches followed.
+    ds_max : float, optional
+        Largest continuation step (default: 1/40 of the range).
+    max_points : int
+        Point budget of each continuation.
+    progress : callable, optional
+        Called with a short text after each stage.
+
+    Returns
+    -------
+    ResponseDiagram
+        With the direct-integration sweep as ``overlay`` (dots in plots).
+    """
+    _check_range(start, stop)
+    check_parameter(model, parameter)
+    if not (isinstance(sweep_points, int) and sweep_points >= 2):
+        raise ValueError(f"sweep_points must be an integer >= 2, got {sweep_points!r}")
+    low, high = min(start, stop), max(start, stop)
+    ds_max = (high - low) / 40.0 if ds_max is None else ds_max
+    collector = _Collector(model, parameter, low, high, phase, ds_max, max_points)
+    grid = np.linspace(low, high, sweep_points)
+    overlay = {"values": [], "u_max": [], "u_min": [], "amplitude": [], "period": []}
+    seeds = []
+
+    def record(lam, tr):
+        s = steady_state(tr)
+        overlay["values"].append(lam)
+        overlay["u_max"].append(s.u_max)
+        overlay["u_min"].append(s.u_min)
+        overlay["amplitude"].append(s.amplitude)
+        overlay["period"].append(s.period)
+        if s.period is not None and s.period <= max_period:
+            seeds.append((lam, tr.poincare[-1], s.period))
+
+    # Sweeps following the attractor, up and down.
+    for values in (grid, grid[::-1]):
+        y = (0.0, 0.0)
+        for lam in values:
+            tr = simulate(with_parameter(model, parameter, lam), *y, transient=transient, periods=2 * max_period,
+                          phase=phase, samples_per_period=0)
+            if tr.status.ok:
+                record(lam, tr)
+                y = tr.y_end
+    # A spread of initial conditions at a few values.
+    for lam in grid[1::max(1, sweep_points // 6)]:
+        for y in _INITIAL_STATES:
+            tr = simulate(with_parameter(model, parameter, lam), *y, transient=transient, periods=2 * max_period,
+                          phase=phase, samples_per_period=0)
+            if tr.status.ok:
+                record(lam, tr)
+    if progress:
+        progress(f"{len(seeds)} seeds from {len(overlay['values'])} direct integrations")
+
+    for lam, y, n in seeds:
+        if collector.add_seed(lam, y, n) is not None and progress:
+            progress(f"branch {len(collector.branches)}: n = {n}, {len(collector.branches[-1])} points")
+
+    # Period doublings seed the 2n branches born there.
+    done = 0
+    while done < len(collector.branches):
+        branch = collector.branches[done]
+        done += 1
+        if 2 * branch.period > max_period:
+            continue
+        for sp in branch.special_points:
+            if sp.kind == "period_doubling":
+                _switch_at_period_doubling(collector, branch, sp)
+
+    order = np.argsort([-(np.max(b.amplitude) if len(b) else 0.0) for b in collector.branches], kind="stable")
+    return ResponseDiagram(
+        model=model,
+        parameter=parameter,
+        start=float(start),
+        stop=float(stop),
+        branches=tuple(collector.branches[i] for i in order),
+        method="exact",
+        overlay={k: np.array(v, dtype=float) for k, v in overlay.items()},
+    )
+
+
+def _switch_at_period_doubling(collector: _Collector, branch: Branch, sp) -> None:
+    """Seed the 2n-periodic branch near a period doubling from the flip eigenvector."""
+    k = sp.index
+    lam = sp.value
+    s = (lam - branch.values[k]) / (branch.values[k + 1] - branch.values[k] or 1.0)
+    y = branch.states[k] + s * (branch.states[k + 1] - branch.states[k])
+    model = with_parameter(collector.model, collector.parameter, lam)
+    M = stroboscopic_map(model, y, branch.period, collector.phase, jacobian=True)[1]
+    mu, vec = np.linalg.eig(M)
+    e = np.real(vec[:, int(np.argmin(np.abs(mu + 1.0)))])
+    span = branch.values[min(k + 1, len(branch) - 1)] - branch.values[k]
+    for offset in (0.5, -0.5, 2.0, -2.0):
+        for amp in (1e-2, 5e-2):
+            lam_try = lam + offset * span
+            if not collector.low <= lam_try <= collector.high:
+                continue
+            for sign in (1.0, -1.0):
+                if collector.add_seed(lam_try, y + sign * amp * e, 2 * branch.period) is not None:
+                    return

@@ -1,0 +1,185 @@
+"""Periodic orbits by Newton's method on the n-period stroboscopic map, with Floquet stability.
+
+The map is P(y) = φ(nT; y) from the section Ωt = phase. Its Jacobian, the monodromy matrix,
+comes from the variational equations integrated along the same piecewise trajectory: the
+vector field of eq. 2 is continuous at u = ±1, so the saltation matrices are the identity
+and the monodromy is the product of the segments' transition matrices (exact except at
+grazing, where P is not differentiable).
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+
+import numpy as np
+
+from .._kernels.integrator import integrate_periods
+from ..integrate import _kernel_inputs
+from ..model import GearPair
+from ..results import STATUS_BY_CODE, PeriodicOrbit
+from ..steady_state import motion_type
+
+__all__ = ["find_orbit", "stroboscopic_map", "ShootingError"]
+
+# Shooting integrates more tightly than a simulation: the orbit is "exact" to this.
+RTOL = 1e-12
+ATOL = 1e-12
+_IDENTITY6 = np.array([0.0, 0.0, 1.0, 0.0, 0.0, 1.0])
+_NO_SAMPLES = np.empty(0)
+
+
+class ShootingError(RuntimeError):
+    """Raised by ``find_orbit(..., check=True)`` when Newton's method does not converge."""
+
+
+def _section_time(model: GearPair, phase: float) -> float:
+    return phase / model.omega
+
+
+def stroboscopic_map(model: GearPair, y, period: int = 1, phase: float = 0.0, *, jacobian: bool = False,
+                     rtol: float = RTOL, atol: float = ATOL, max_steps: int = 10**7):
+    """P(y) = state after ``period`` forcing periods from y on the section Ωt = phase.
+
+    Returns ``(P(y), monodromy or None, kernel output)``; raises RuntimeError if the
+    integration stopped early.
+    """
+    par, harm = _kernel_inputs(model)
+    y0 = np.empty(6 if jacobian else 2)
+    y0[:2] = y
+    if jacobian:
+        y0[2:] = _IDENTITY6[2:]
+    out = integrate_periods(y0, _section_time(model, phase), period, 0.0, par, harm, rtol, atol, max_steps,
+                            0.0, _NO_SAMPLES)
+    if out[0] != 0:
+        raise RuntimeError(STATUS_BY_CODE[out[0]].value)
+    y_end = out[1]
+    return y_end[:2].copy(), (y_end[2:].reshape(2, 2).copy() if jacobian else None), out
+
+
+def _check(model, u0, v0, period, phase, tol, max_iter):
+    if not isinstance(model, GearPair):
+        raise TypeError(f"model must be a GearPair, got {type(model).__name__}")
+    for name, value in (("u0", u0), ("v0", v0)):
+        if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
+            raise ValueError(f"{name} must be finite, got {value!r}")
+    if isinstance(period, bool) or not isinstance(period, numbers.Integral) or not 1 <= period <= 64:
+        raise ValueError(f"period must be an integer in 1..64, got {period!r}")
+    if not (isinstance(phase, numbers.Real) and 0.0 <= phase < 2.0 * math.pi):
+        raise ValueError(f"phase must be in [0, 2π), got {phase!r}")
+    if not (isinstance(tol, numbers.Real) and tol > 0.0):
+        raise ValueError(f"tol must be > 0, got {tol!r}")
+    if isinstance(max_iter, bool) or not isinstance(max_iter, numbers.Integral) or max_iter < 1:
+        raise ValueError(f"max_iter must be an integer >= 1, got {max_iter!r}")
+
+
+def find_orbit(model: GearPair, u0: float, v0: float, *, period: int = 1, phase: float = 0.0,
+               tol: float = 1e-10, max_iter: int = 40, check: bool = False) -> PeriodicOrbit:
+    """An n-periodic orbit of eq. 2 near the guess (u0, v0) on the section Ωt = phase.
+
+    Newton's method on P(y) - y = 0 with the variational Jacobian, damped by halving the
+    step while the residual grows. Converged means |P(y) - y| <= tol * max(1, |y|).
+
+    Parameters
+    ----------
+    model : GearPair
+    u0, v0 : float
+        Guess of the state on the section.
+    period : int
+        n, in forcing periods.
+    phase : float
+        Section phase in radians, [0, 2π).
+    tol : float
+    max_iter : int
+    check : bool
+        Raise :class:`ShootingError` instead of returning an unconverged orbit.
+
+    Returns
+    -------
+    PeriodicOrbit
+        With ``converged`` and ``message`` saying what happened; when not converged, the
+        fields describe the last iterate and must not be taken for an orbit.
+    """
+    _check(model, u0, v0, period, phase, tol, max_iter)
+    y = np.array([u0, v0], dtype=float)
+    message = ""
+    converged = False
+    iterations = 0
+    try:
+        P, M, _ = stroboscopic_map(model, y, period, phase, jacobian=True)
+        r = P - y
+        res = float(np.linalg.norm(r))
+        for iterations in range(1, max_iter + 1):
+            if res <= tol * max(1.0, float(np.linalg.norm(y))):
+                converged = True
+                iterations -= 1
+                break
+            # Least squares, not a plain solve: on a type IV motion M - I is singular (the
+            # neutral shift), and the minimum-norm step then leaves the free mean alone.
+            step = np.linalg.lstsq(M - np.eye(2), -r, rcond=1e-13)[0]
+            lam = 1.0
+            while True:
+                y_try = y + lam * step
+                P_try, M_try, _ = stroboscopic_map(model, y_try, period, phase, jacobian=True)
+                res_try = float(np.linalg.norm(P_try - y_try))
+                if res_try < res or lam < 1.0 / 64.0:
+                    break
+                lam *= 0.5
+            y, P, M, r, res = y_try, P_try, M_try, P_try - y_try, res_try
+        else:
+            iterations = max_iter
+        if not converged and not message:
+            if res <= tol * max(1.0, float(np.linalg.norm(y))):
+                converged = True
+            else:
+                message = f"Newton did not converge in {max_iter} iterations (residual {res:.3e})"
+    except RuntimeError as exc:
+        message = f"integration failed: {exc}"
+        res = math.inf
+        M = np.full((2, 2), np.nan)
+    if converged:
+        message = f"converged in {iterations} Newton iterations (residual {res:.1e})"
+    elif check:
+        raise ShootingError(message)
+    return orbit_at(model, y, period, phase, monodromy=M, converged=converged, message=message,
+                    iterations=iterations, residual=res)
+
+
+def orbit_at(model: GearPair, y, period: int, phase: float, *, monodromy=None, converged=True,
+             message="", iterations=0, residual=math.nan) -> PeriodicOrbit:
+    """A PeriodicOrbit record for the state y on the section (one more pass for its extremes)."""
+    try:
+        _, M, out = stroboscopic_map(model, y, period, phase, jacobian=True)
+        monodromy = M
+        u_min = float(np.min(out[3]))
+        u_max = float(np.max(out[4]))
+        crossing_times, crossing_boundaries = out[6], out[7].astype(np.int8)
+    except RuntimeError as exc:
+        u_min = u_max = math.nan
+        crossing_times, crossing_boundaries = np.empty(0), np.empty(0, dtype=np.int8)
+        converged, message = False, f"integration failed: {exc}"
+    if monodromy is None or not np.all(np.isfinite(monodromy)):
+        multipliers = np.full(2, np.nan + 0j)
+        monodromy = np.full((2, 2), np.nan)
+    else:
+        multipliers = np.linalg.eigvals(monodromy).astype(complex)
+        multipliers = multipliers[np.argsort(-np.abs(multipliers), kind="stable")]
+    return PeriodicOrbit(
+        model=model,
+        u0=float(y[0]),
+        v0=float(y[1]),
+        period=int(period),
+        phase=float(phase),
+        type=motion_type(u_min, u_max) if converged and math.isfinite(u_min) else None,
+        u_max=u_max,
+        u_min=u_min,
+        amplitude=0.5 * (u_max - u_min),
+        crossing_times=crossing_times,
+        crossing_boundaries=crossing_boundaries,
+        multipliers=multipliers,
+        monodromy=monodromy,
+        converged=bool(converged),
+        message=message,
+        iterations=int(iterations),
+        residual=float(residual),
+    )
