@@ -144,3 +144,60 @@ def test_real_process_exit_status_and_fast_start():
     # --help must not pay for numba or matplotlib: the CLI module imports neither.
     probe = "import sys, gearpair.cli; print(any(m in sys.modules for m in ('numba', 'matplotlib', 'scipy')))"
     assert subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True).stdout.strip() == "False"
+
+
+def test_orbit_json_fields_and_liouville(capsys):
+    code, out, err = run(capsys, "orbit", "--u0", "1.5", "--v0", "0", "--json")
+    assert code == 0, err
+    doc = json.loads(out)
+    for key in ("u0", "v0", "omega", "period", "type", "u_max", "u_min", "multipliers", "stable",
+                "converged", "message"):
+        assert key in doc
+    assert doc["converged"] and doc["type"] == "I" and doc["stable"] and doc["period"] == 1
+    mu = [complex(re, im) for re, im in doc["multipliers"]]
+    # Liouville through the JSON interface: product = exp(-2ζT), to the 1e-8 of the tests.
+    T = 2 * np.pi / doc["omega"]
+    assert abs((mu[0] * mu[1]).real / np.exp(-2 * 0.024 * T) - 1) < 1e-8
+
+
+def test_orbit_that_does_not_converge_exits_1(capsys):
+    code, out, err = run(capsys, "orbit", "--u0", "-2", "--v0", "0", "--max-iter", "3")
+    assert code == 1 and out == ""
+    assert "did not converge" in err and len(err.strip().splitlines()) == 1
+
+
+def test_response_json_schema(capsys, tmp_path):
+    csv_path = tmp_path / "r.csv"
+    code, out, err = run(capsys, "response", "--omega-range", "1.0", "1.4", "--sweep-points", "3",
+                         "--json", "--out", str(csv_path))
+    assert code == 0, err
+    doc = json.loads(out)
+    assert doc["branches"]
+    for branch in doc["branches"]:
+        assert {"points", "special_points", "period"} <= set(branch)
+        for p in branch["points"]:
+            assert {"omega", "u_max", "u_min", "amplitude", "type", "stable"} <= set(p)
+        for s in branch["special_points"]:
+            assert s["kind"] in ("fold", "period_doubling", "grazing") and "omega" in s
+    # The type II -> I grazing of Fig. 5 near Ω = 1.084 lies in this range.
+    kinds = [(s["kind"], s["omega"]) for b in doc["branches"] for s in b["special_points"]]
+    assert any(k == "grazing" and 1.07 < w < 1.1 for k, w in kinds)
+    assert csv_path.read_text().splitlines()[0].startswith("branch,period,method,omega,u_max")
+
+
+@pytest.mark.parametrize(
+    "argv, word",
+    [
+        (["--omega-range", "0.6", "0.6"], "empty"),
+        (["--omega-range", "0.6", "abc"], "--omega-range"),
+        (["--param", "f0", "--range", "0.1"], "--range"),
+        (["--param", "speed", "--range", "0.1", "0.2"], "speed"),
+        ([], "range"),
+    ],
+)
+def test_response_bad_ranges(capsys, tmp_path, argv, word):
+    plot = tmp_path / "r.png"
+    code, out, err = run(capsys, "response", *argv, "--plot", str(plot))
+    assert code == 2 and out == ""
+    assert len(err.strip().splitlines()) == 1 and word in err
+    assert not plot.exists()

@@ -318,6 +318,8 @@ class ResponseDiagram:
     overlay : dict or None
         Direct-integration results to plot as dots: arrays "values", "u_max", "u_min",
         "amplitude" (and "period").
+    message : str
+        How the search ended (e.g. a budget reached).
     """
 
     model: GearPair
@@ -327,4 +329,4 @@ class ResponseDiagram:
     branches: tuple
     method: str
     overlay: dict | None = None
-
+    message: str = ""

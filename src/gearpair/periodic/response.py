@@ -47,8 +47,14 @@ def _on_branch(branch: Branch, model: GearPair, lam: float, states: np.ndarray, 
         if (a - lam) * (b - lam) > 0.0 or a == b:
             continue
         s = (lam - a) / (b - a)
-        y = branch.states[k] + s * (branch.states[k + 1] - branch.states[k])
-        if np.min(np.linalg.norm(states - y, axis=1)) > 0.1 * max(1.0, float(np.max(np.abs(states)))):
+        chord = branch.states[k + 1] - branch.states[k]
+        y = branch.states[k] + s * chord
+        distance = np.min(np.linalg.norm(states - y, axis=1))
+        # A chord of the curve departs from it by ~curvature·ds²/8, far below 2 % of its
+        # length; two distinct orbits that close together occur only at a bifurcation.
+        if distance <= max(scale, 0.02 * np.linalg.norm(chord)):
+            return True
+        if distance > 0.1 * max(1.0, float(np.max(np.abs(states)))):
             continue  # too far for the chord of a continuation step
         orbit = find_orbit(model, float(y[0]), float(y[1]), period=branch.period, phase=phase)
         if orbit.converged and np.min(np.linalg.norm(states - [orbit.u0, orbit.v0], axis=1)) < scale:
@@ -67,14 +73,16 @@ def _section_points(model, y, period, phase):
 class _Collector:
     """Branches found so far, and the rule that keeps a seed only if it is new."""
 
-    def __init__(self, model, parameter, low, high, phase, ds_max, max_points):
+    def __init__(self, model, parameter, low, high, phase, ds_max, max_points, max_branches):
         self.model, self.parameter, self.low, self.high = model, parameter, low, high
-        self.phase, self.ds_max, self.max_points = phase, ds_max, max_points
+        self.phase, self.ds_max, self.max_points, self.max_branches = phase, ds_max, max_points, max_branches
         self.branches: list[Branch] = []
         self.seeds_tried = 0
         self.found = {}  # (parameter value, period) -> orbits already found there
 
     def add_seed(self, lam, y, period):
+        if len(self.branches) >= self.max_branches:
+            return None
         self.seeds_tried += 1
         model = with_parameter(self.model, self.parameter, lam)
         orbit = find_orbit(model, float(y[0]), float(y[1]), period=period, phase=self.phase)
@@ -105,8 +113,8 @@ class _Collector:
 
 def response_diagram(model: GearPair, start: float, stop: float, *, parameter: str = "omega",
                      phase: float = 0.0, sweep_points: int = 24, transient: int = 200,
-                     max_period: int = 4, ds_max: float | None = None, max_points: int = 3000,
-                     progress=None) -> ResponseDiagram:
+                     max_period: int = 4, ds_max: float | None = None, max_points: int = 1000,
+                     max_branches: int = 12, progress=None) -> ResponseDiagram:
     """All periodic branches over ``parameter`` in [start, stop].
 
     Parameters
@@ -128,7 +136,10 @@ def response_diagram(model: GearPair, start: float, stop: float, *, parameter: s
     ds_max : float, optional
         Largest continuation step (default: 1/40 of the range).
     max_points : int
-        Point budget of each continuation.
+        Point budget of each continuation (each half of a branch).
+    max_branches : int
+        Branch budget: cases with many subharmonic families (e.g. Fig. 7(b)) stop here, and
+        ``ResponseDiagram.message`` says so.
     progress : callable, optional
         Called with a short text after each stage.
 
@@ -143,7 +154,7 @@ def response_diagram(model: GearPair, start: float, stop: float, *, parameter: s
         raise ValueError(f"sweep_points must be an integer >= 2, got {sweep_points!r}")
     low, high = min(start, stop), max(start, stop)
     ds_max = (high - low) / 40.0 if ds_max is None else ds_max
-    collector = _Collector(model, parameter, low, high, phase, ds_max, max_points)
+    collector = _Collector(model, parameter, low, high, phase, ds_max, max_points, max_branches)
     grid = np.linspace(low, high, sweep_points)
     overlay = {"values": [], "u_max": [], "u_min": [], "amplitude": [], "period": []}
     seeds = []
@@ -201,6 +212,9 @@ def response_diagram(model: GearPair, start: float, stop: float, *, parameter: s
         branches=tuple(collector.branches[i] for i in order),
         method="exact",
         overlay={k: np.array(v, dtype=float) for k, v in overlay.items()},
+        message=(f"stopped at the budget of {max_branches} branches: more may exist"
+                 if len(collector.branches) >= max_branches else
+                 f"{len(collector.branches)} branches from {collector.seeds_tried} seeds"),
     )
 
 
