@@ -174,3 +174,30 @@ def test_join_keeps_special_points_in_order():
     for s in branch.special_points:
         lo, hi = sorted(branch.values[s.index:s.index + 2])
         assert lo - 1e-9 <= s.value <= hi + 1e-9
+
+
+def test_period_doubling_is_located_and_the_doubled_branch_followed():
+    # Fig. 10 case: the period-1 type III motion the paper shows at Ω = 0.226 loses stability
+    # by period doubling on the way to the n = 2 motion of Ω = 0.22195 (paper Fig. 10(a, b)).
+    model = preset("fig10", omega=0.226)
+    diagram = response_diagram(model, 0.2262, 0.2252, sweep_points=2, ds_max=0.0002, max_period=2,
+                               transient=1500)
+    one = [b for b in diagram.branches if b.period == 1]
+    two = [b for b in diagram.branches if b.period == 2]
+    assert one and two
+    pd = [(b, s) for b in one for s in b.special_points if s.kind == "period_doubling"]
+    assert pd
+    branch, point = pd[0]
+    assert 0.2252 < point.value < 0.2262
+    # Between the two points that bracket it, a real negative multiplier leaves the unit
+    # circle: through -1, not +1 and not as a complex pair.
+    k = point.index
+    mu = branch.multipliers[k:k + 2, 0]
+    assert np.all(mu.real < 0) and np.all(np.abs(mu.imag) < 1e-9)
+    assert (abs(mu[0]) - 1.0) * (abs(mu[1]) - 1.0) < 0
+    # The doubled branch is born there: it reaches the PD value, where its own multiplier
+    # (the square of the parent's -1) is +1.
+    born = min(two, key=lambda b: abs(b.values.max() - point.value))
+    assert abs(born.values.max() - point.value) < 2e-4
+    j = int(np.argmax(born.values))
+    assert abs(np.max(np.abs(born.multipliers[j])) - 1.0) < 0.05

@@ -72,6 +72,13 @@ def _tangent(J, previous=None, direction=1.0):
     return t if t[2] * direction >= 0.0 else -t
 
 
+def _closes_after(curve: _Curve, point: _Point, n: int) -> bool:
+    """Whether the orbit through this point already closes after n periods."""
+    model = with_parameter(curve.model, curve.parameter, point.lam)
+    P = stroboscopic_map(model, point.y, n, curve.phase)[0]
+    return bool(np.linalg.norm(P - point.y) < 1e-6 * max(1.0, np.linalg.norm(point.y)))
+
+
 def _passes_through(a, b, c, tol):
     """Whether the segment a-b passes within tol of the point c."""
     ab = b - a
@@ -114,7 +121,8 @@ def _special_points(points, types):
 
 def continuation(orbit: PeriodicOrbit, parameter: str = "omega", bounds: tuple[float, float] | None = None, *,
                  direction: float = 1.0, ds: float = 0.01, ds_min: float = 1e-5, ds_max: float = 0.05,
-                 max_points: int = 2000, tol: float = 1e-9, progress=None) -> Branch:
+                 max_points: int = 2000, tol: float = 1e-9, parent_period: int | None = None,
+                 progress=None) -> Branch:
     """Continue a periodic orbit in ``parameter`` until it leaves ``bounds``.
 
     Parameters
@@ -133,6 +141,11 @@ def continuation(orbit: PeriodicOrbit, parameter: str = "omega", bounds: tuple[f
     max_points : int
     tol : float
         Residual |P(y) - y| accepted by the corrector, relative to max(1, |y|).
+    parent_period : int, optional
+        For a branch born at a period doubling: the period n of the branch it bifurcates
+        from. Continuation stops where the orbit becomes n-periodic, i.e. where it rejoins
+        its parent (in the 2n-map the parent is also a curve of fixed points, and would
+        otherwise be followed on as a copy).
     progress : callable, optional
         Called with each accepted point's parameter value.
 
@@ -186,6 +199,9 @@ def continuation(orbit: PeriodicOrbit, parameter: str = "omega", bounds: tuple[f
                 break
             continue
         point = _Point(X_new[:2].copy(), float(X_new[2]), M, out)
+        if parent_period is not None and _closes_after(curve, point, parent_period):
+            message = f"rejoined its period-{parent_period} parent at {parameter} = {point.lam:.6g}"
+            break
         # Orient the new tangent along the secant just travelled, not the old tangent: at a
         # grazing corner the branch may turn by more than 90 degrees, and matching the old
         # tangent would then send the continuation back the way it came.

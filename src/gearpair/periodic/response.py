@@ -104,8 +104,10 @@ class _Collector:
         if any(b.period == period and _on_branch(b, model, lam, states, self.phase) for b in self.branches):
             return None
         ds = min(0.01, self.ds_max)
+        parent = period // 2 if period % 2 == 0 else None
         halves = [continuation(orbit, self.parameter, (self.low, self.high), direction=d, ds=ds,
-                               ds_max=self.ds_max, max_points=self.max_points) for d in (-1.0, 1.0)]
+                               ds_max=self.ds_max, max_points=self.max_points, parent_period=parent)
+                  for d in (-1.0, 1.0)]
         branch = join(*halves)
         self.branches.append(branch)
         return branch
