@@ -201,3 +201,22 @@ def test_period_doubling_is_located_and_the_doubled_branch_followed():
     assert abs(born.values.max() - point.value) < 2e-4
     j = int(np.argmax(born.values))
     assert abs(np.max(np.abs(born.multipliers[j])) - 1.0) < 0.05
+
+
+@pytest.mark.parametrize("parameter, bounds", [("f0", (0.25, 0.4)), ("eps", (0.02, 0.05)), ("theta", (0.0, 0.5)),
+                                               ("zeta", (0.02, 0.03))])
+def test_continuation_in_other_parameters_agrees_with_direct_shooting(parameter, bounds):
+    # Type I motion of Fig. 5, continued in another parameter; every fifth point is checked
+    # against an orbit shot afresh in a model built with that value (a second route to the
+    # same fixed point: agreement to the corrector's tolerance, ~1e-9).
+    from gearpair.periodic.parameters import with_parameter
+
+    model = preset("fig5")
+    orbit = find_orbit(model, 1.39, 0.0)
+    branch = continuation(orbit, parameter, bounds, direction=1.0, ds=0.002, ds_max=0.02)
+    assert len(branch) > 3
+    for k in range(0, len(branch) - 1, 5):
+        m = with_parameter(model, parameter, float(branch.values[k]))
+        fresh = find_orbit(m, *branch.states[k])
+        assert fresh.converged
+        assert np.allclose([fresh.u0, fresh.v0], branch.states[k], atol=1e-8)
