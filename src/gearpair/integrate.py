@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import math
-import numbers
 
 import numpy as np
 
 from ._kernels.integrator import integrate_periods
+from ._validate import count, real
 from .model import GearPair
-from .results import STATUS_BY_CODE, Crossings, Status, Trajectory
+from .results import STATUS_BY_CODE, Crossings, Trajectory
 
 __all__ = ["simulate", "IntegrationError"]
 
@@ -18,20 +18,8 @@ class IntegrationError(RuntimeError):
     """Raised by ``simulate(..., check=True)`` when the integration did not reach its end."""
 
 
-def _count(name: str, value, minimum: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
-    return int(value)
-
-
-def _finite(name: str, value, rule: str = "finite", ok=lambda x: True) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value) or not ok(value):
-        raise ValueError(f"{name} must be {rule}, got {value!r}")
-    return float(value)
-
-
 def _tolerance(name: str, value) -> float:
-    return _finite(name, value, "finite and > 0", lambda x: x > 0.0)
+    return real(name, value, "finite and > 0", lambda x: x > 0.0)
 
 
 def _kernel_inputs(model: GearPair) -> tuple[np.ndarray, np.ndarray]:
@@ -85,18 +73,18 @@ def simulate(
     """
     if not isinstance(model, GearPair):
         raise TypeError(f"model must be a GearPair, got {type(model).__name__}")
-    u0 = _finite("u0", u0)
-    v0 = _finite("v0", v0)
-    transient = _count("transient", transient, 0)
-    periods = _count("periods", periods, 1)
-    samples_per_period = _count("samples_per_period", samples_per_period, 0)
-    phase = _finite("phase", phase, "in [0, 2π)", lambda x: 0.0 <= x < 2.0 * math.pi)
+    u0 = real("u0", u0)
+    v0 = real("v0", v0)
+    transient = count("transient", transient, 0)
+    periods = count("periods", periods, 1)
+    samples_per_period = count("samples_per_period", samples_per_period, 0)
+    phase = real("phase", phase, "in [0, 2π)", lambda x: 0.0 <= x < 2.0 * math.pi)
     rtol = _tolerance("rtol", rtol)
     atol = _tolerance("atol", atol)
     if rtol < 1e-14:
         raise ValueError(f"rtol must be >= 1e-14 (double precision), got {rtol!r}")
     total = transient + periods
-    max_steps = _count("max_steps", 100_000 + 5000 * total if max_steps is None else max_steps, 1)
+    max_steps = count("max_steps", 100_000 + 5000 * total if max_steps is None else max_steps, 1)
 
     par, harm = _kernel_inputs(model)
     T = model.period

@@ -23,7 +23,6 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
-import numbers
 import os
 import sys
 import warnings
@@ -31,6 +30,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from ._validate import real as _real
 
 __all__ = ["GearPair", "PhysicalScales", "StiffnessWarning", "g"]
 
@@ -113,19 +114,6 @@ class PhysicalScales:
         """
         w, v = np.asarray(w, dtype=float), np.asarray(v, dtype=float)
         return (self.force * (w * g(u) + 2.0 * zeta * v))[()]
-
-
-def _real(name: str, value, rule: str = "finite", ok=None) -> float:
-    """Return ``value`` as a Python float, or raise a message naming ``name``, ``rule`` and value.
-
-    ``ok`` is an extra predicate on the (finite) value; ``rule`` describes the whole condition.
-    """
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise TypeError(f"{name} must be a real number, got {value!r}")
-    value = float(value)
-    if not math.isfinite(value) or (ok is not None and not ok(value)):
-        raise ValueError(f"{name} must be {rule}, got {value!r}")
-    return value
 
 
 def _reals(name: str, values) -> tuple[float, ...]:

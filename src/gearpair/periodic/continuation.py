@@ -16,10 +16,10 @@ grazing, not as a smooth bifurcation.
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
+from .._validate import count
 from ..model import GearPair
 from ..results import Branch, PeriodicOrbit, SpecialPoint, is_stable
 from ..steady_state import motion_type
@@ -159,8 +159,7 @@ def continuation(orbit: PeriodicOrbit, parameter: str = "omega", bounds: tuple[f
         raise ValueError(f"orbit must be converged to start a continuation ({orbit.message})")
     model = orbit.model
     check_parameter(model, parameter)
-    if not (isinstance(max_points, int) and max_points >= 2):
-        raise ValueError(f"max_points must be an integer >= 2, got {max_points!r}")
+    count("max_points", max_points, 2)
     if not 0.0 < ds_min <= ds <= ds_max:
         raise ValueError(f"steps must satisfy 0 < ds_min <= ds <= ds_max, got {ds_min}, {ds}, {ds_max}")
     lam0 = parameter_value(model, parameter)

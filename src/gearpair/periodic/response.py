@@ -9,16 +9,15 @@ because they join the stable ones at folds and period doublings.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
+from .._validate import count, real
 from ..integrate import simulate
 from ..model import GearPair
 from ..results import Branch, ResponseDiagram
 from ..steady_state import steady_state
 from .continuation import continuation, join
-from .parameters import check_parameter, parameter_value, with_parameter
+from .parameters import check_parameter, with_parameter
 from .shooting import find_orbit, stroboscopic_map
 
 __all__ = ["response_diagram"]
@@ -27,9 +26,8 @@ _INITIAL_STATES = ((0.0, 0.0), (1.5, 0.0), (3.0, 0.0), (-1.5, 0.0), (-3.0, 0.0),
 
 
 def _check_range(start, stop):
-    for name, value in (("start", start), ("stop", stop)):
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-            raise ValueError(f"range {name} must be a finite number, got {value!r}")
+    real("range start", start)
+    real("range stop", stop)
     if start == stop:
         raise ValueError(f"range must not be empty: START = STOP = {start!r}")
 
@@ -152,8 +150,7 @@ def response_diagram(model: GearPair, start: float, stop: float, *, parameter: s
     """
     _check_range(start, stop)
     check_parameter(model, parameter)
-    if not (isinstance(sweep_points, int) and sweep_points >= 2):
-        raise ValueError(f"sweep_points must be an integer >= 2, got {sweep_points!r}")
+    count("sweep_points", sweep_points, 2)
     low, high = min(start, stop), max(start, stop)
     ds_max = (high - low) / 40.0 if ds_max is None else ds_max
     collector = _Collector(model, parameter, low, high, phase, ds_max, max_points, max_branches)

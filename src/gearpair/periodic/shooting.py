@@ -10,11 +10,11 @@ grazing, where P is not differentiable).
 from __future__ import annotations
 
 import math
-import numbers
 
 import numpy as np
 
 from .._kernels.integrator import integrate_periods
+from .._validate import count, real
 from ..integrate import _kernel_inputs
 from ..model import GearPair
 from ..results import STATUS_BY_CODE, PeriodicOrbit
@@ -60,17 +60,12 @@ def stroboscopic_map(model: GearPair, y, period: int = 1, phase: float = 0.0, *,
 def _check(model, u0, v0, period, phase, tol, max_iter):
     if not isinstance(model, GearPair):
         raise TypeError(f"model must be a GearPair, got {type(model).__name__}")
-    for name, value in (("u0", u0), ("v0", v0)):
-        if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
-            raise ValueError(f"{name} must be finite, got {value!r}")
-    if isinstance(period, bool) or not isinstance(period, numbers.Integral) or not 1 <= period <= 64:
-        raise ValueError(f"period must be an integer in 1..64, got {period!r}")
-    if not (isinstance(phase, numbers.Real) and 0.0 <= phase < 2.0 * math.pi):
-        raise ValueError(f"phase must be in [0, 2π), got {phase!r}")
-    if not (isinstance(tol, numbers.Real) and tol > 0.0):
-        raise ValueError(f"tol must be > 0, got {tol!r}")
-    if isinstance(max_iter, bool) or not isinstance(max_iter, numbers.Integral) or max_iter < 1:
-        raise ValueError(f"max_iter must be an integer >= 1, got {max_iter!r}")
+    real("u0", u0)
+    real("v0", v0)
+    count("period", period, 1, 64)
+    real("phase", phase, "in [0, 2π)", lambda x: 0.0 <= x < 2.0 * math.pi)
+    real("tol", tol, "> 0", lambda x: x > 0.0)
+    count("max_iter", max_iter, 1)
 
 
 def find_orbit(model: GearPair, u0: float, v0: float, *, period: int = 1, phase: float = 0.0,
