@@ -16,7 +16,6 @@ grazing, not as a smooth bifurcation.
 
 from __future__ import annotations
 
-
 import numpy as np
 
 from .._validate import count
