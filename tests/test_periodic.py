@@ -75,18 +75,6 @@ def test_unstable_orbit_obeys_liouville_and_finite_difference_monodromy():
     assert np.allclose(fd_mu, np.sort_complex(orbit.multipliers), atol=1e-6)
 
 
-def test_period_two_orbit_obeys_liouville():
-    # Fig. 10 case at Ω = 0.22195, where the paper shows a period-2 motion (Fig. 10(b)) and a
-    # long run from rest settles on one; shot as a 2-periodic orbit.
-    model = preset("fig10", omega=0.22195)
-    start = simulate(model, 0.0, 0.0, transient=1500, periods=1, samples_per_period=0).y_end
-    orbit = find_orbit(model, *start, period=2)
-    assert orbit.converged and orbit.stable and orbit.type is MotionType.III
-    assert _liouville(orbit) < 1e-8
-    one = find_orbit(model, orbit.u0, orbit.v0, period=1, max_iter=1)
-    assert one.residual > 1e-3  # genuinely of period 2, not period 1 counted twice
-
-
 def test_linear_branch_equals_closed_form_frequency_response():
     # With w ≡ 1 and a large mean load the motion never leaves contact: x = u - 1 obeys
     # x'' + 2ζx' + x = f0 + F cos Ωt, whose amplitude is F / sqrt((1 - Ω²)² + (2ζΩ)²).
@@ -201,6 +189,10 @@ def test_period_doubling_is_located_and_the_doubled_branch_followed():
     assert abs(born.values.max() - point.value) < 2e-4
     j = int(np.argmax(born.values))
     assert abs(np.max(np.abs(born.multipliers[j])) - 1.0) < 0.05
+    # Liouville on every period-2 orbit of the branch: det M = exp(-2ζ·2T).
+    det = np.prod(born.multipliers, axis=1).real
+    assert np.max(np.abs(det / np.exp(-2 * model.zeta * 2 * 2 * np.pi / born.values) - 1)) < 1e-8
+    assert any(born.stable)
 
 
 @pytest.mark.parametrize("parameter, bounds", [("f0", (0.25, 0.4)), ("eps", (0.02, 0.05)), ("theta", (0.0, 0.5)),

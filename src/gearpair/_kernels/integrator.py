@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 from ._jit import jit
-from .rhs import cos_sin_small, harmonic_sums, rhs, stiffness_and_force
+from .rhs import cos_sin_small, harmonic_sums, rhs, rhs_given, stiffness_and_force
 from .tableau import (
     A,
     B,
@@ -71,6 +71,20 @@ def region_of(u, v, acc):
 
 
 @jit
+def _stage_forcing(t, h, s, c0, s0, par, harm):
+    """w and f at stage time t + C[s] h, from cos and sin of Ωt (c0, s0) by angle addition.
+
+    Twelve libm cos/sin pairs were 70 % of a step; the Taylor series of the small angle
+    ΩC[s]h (|x| <= 1) costs a fifth of one pair and is exact to rounding.
+    """
+    x = C[s] * par[1] * h
+    if abs(x) <= 1.0:
+        cx, sx = cos_sin_small(x)
+        return harmonic_sums(c0 * cx - s0 * sx, s0 * cx + c0 * sx, par, harm)
+    return stiffness_and_force(t + C[s] * h, par, harm)
+
+
+@jit
 def _step_uv(t, y, f_old, h, region, par, harm, K, y_new, f_new, rtol, atol):
     """_step for the plain state (u, v): stage sums and the error estimate kept in
     registers, 1.5x faster than the generic loops."""
@@ -80,8 +94,6 @@ def _step_uv(t, y, f_old, h, region, par, harm, K, y_new, f_new, rtol, atol):
     k = 1.0 if region != 0 else 0.0
     u0 = y[0]
     v0 = y[1]
-    omega_h = par[1] * h
-    small = abs(omega_h) <= 1.0
     c0 = math.cos(par[1] * t)
     s0 = math.sin(par[1] * t)
     for s in range(1, N_STAGES + 1):
@@ -92,11 +104,7 @@ def _step_uv(t, y, f_old, h, region, par, harm, K, y_new, f_new, rtol, atol):
             dv += A[s, j] * K[j, 1]
         u = u0 + h * du
         v = v0 + h * dv
-        if small:
-            cx, sx = cos_sin_small(C[s] * omega_h)
-            w, f = harmonic_sums(c0 * cx - s0 * sx, s0 * cx + c0 * sx, par, harm)
-        else:
-            w, f = stiffness_and_force(t + C[s] * h, par, harm)
+        w, f = _stage_forcing(t, h, s, c0, s0, par, harm)
         K[s, 0] = v
         K[s, 1] = f - two_zeta * v - k * w * (u - region)
     # Row N_STAGES of A is B and C[N_STAGES] = 1: the last stage is f(t + h, y_new).
@@ -154,20 +162,19 @@ def _step(t, y, f_old, h, region, par, harm, K, ytmp, y_new, f_new, rtol, atol):
     if n == 2:
         return _step_uv(t, y, f_old, h, region, par, harm, K, y_new, f_new, rtol, atol)
     K[0, :] = f_old
-    for s in range(1, N_STAGES):
+    c0 = math.cos(par[1] * t)
+    s0 = math.sin(par[1] * t)
+    for s in range(1, N_STAGES + 1):
+        # Row N_STAGES of A is B and C[N_STAGES] = 1: the last stage is f(t + h, y_new).
         for i in range(n):
             acc = 0.0
             for j in range(s):
                 acc += A[s, j] * K[j, i]
             ytmp[i] = y[i] + h * acc
-        rhs(t + C[s] * h, ytmp, region, par, harm, K[s])
-    for i in range(n):
-        acc = 0.0
-        for j in range(N_STAGES):
-            acc += B[j] * K[j, i]
-        y_new[i] = y[i] + h * acc
-    rhs(t + h, y_new, region, par, harm, f_new)
-    K[N_STAGES, :] = f_new
+        w, f = _stage_forcing(t, h, s, c0, s0, par, harm)
+        rhs_given(w, f, ytmp, region, par, K[s])
+    y_new[:] = ytmp
+    f_new[:] = K[N_STAGES]
     return _error_norm(y, y_new, K, h, rtol, atol)
 
 

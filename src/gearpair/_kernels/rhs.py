@@ -38,6 +38,12 @@ def harmonic_sums(c1, s1, par, harm):
 def rhs(t, y, region, par, harm, out):
     """Write dy/dt of region ``region`` at time ``t`` into ``out``."""
     w, f = stiffness_and_force(t, par, harm)
+    rhs_given(w, f, y, region, par, out)
+
+
+@jit
+def rhs_given(w, f, y, region, par, out):
+    """dy/dt once w(t) and f(t) are known (the integrator computes them by angle addition)."""
     k = w if region != 0 else 0.0
     two_zeta = 2.0 * par[0]
     out[0] = y[1]
@@ -59,11 +65,7 @@ _SIN_TAYLOR = tuple((-1.0) ** k / math.factorial(2 * k + 1) for k in range(10))
 
 @jit
 def cos_sin_small(x):
-    """cos x and sin x for |x| <= 1 by their Taylor series: ~5x cheaper than libm's pair.
-
-    A step needs the forcing phase at 12 stage times t + c_s h; one libm pair at t and this
-    series at Ωc_s h, joined by angle addition, replace 12 libm pairs (70 % of a step).
-    """
+    """cos x and sin x for |x| <= 1 by their Taylor series: ~5x cheaper than libm's pair."""
     x2 = x * x
     c = _COS_TAYLOR[9]
     s = _SIN_TAYLOR[9]
