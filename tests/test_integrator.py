@@ -192,3 +192,16 @@ def test_stage_phase_series_matches_libm():
     for x in np.linspace(-1.0, 1.0, 2001):
         c, s = cos_sin_small(x)
         assert abs(c - math.cos(x)) <= 4e-16 and abs(s - math.sin(x)) <= 4e-16
+
+
+def test_samples_at_requested_times_match_closed_form_and_are_checked():
+    model = GearPair(zeta=0.05, omega=0.8, f0=5.0, forcing_cos=(0.4,), forcing_sin=(-0.3,))
+    times = np.sort(np.random.default_rng(1).uniform(0.0, 10 * model.period, 50))
+    tr = simulate(model, 6.0, 0.5, transient=5, periods=5, t_eval=times, rtol=1e-12, atol=1e-14)
+    assert np.array_equal(tr.t, times)
+    exact = contact_closed_form(0.05, 0.8, 5.0, 0.4, -0.3, 6.0, 0.5, times)
+    assert np.max(np.abs(tr.u - exact)) < CLOSED_FORM_TOL
+    with pytest.raises(ValueError, match="t_eval must lie in"):
+        simulate(model, t_eval=[0.0, 11 * model.period], transient=5, periods=5)
+    with pytest.raises(ValueError, match="sorted"):
+        simulate(model, t_eval=[2.0, 1.0])

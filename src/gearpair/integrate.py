@@ -38,6 +38,7 @@ def simulate(
     periods: int = 64,
     phase: float = 0.0,
     samples_per_period: int = 64,
+    t_eval=None,
     rtol: float = 1e-10,
     atol: float = 1e-12,
     max_steps: int | None = None,
@@ -58,6 +59,9 @@ def simulate(
         Poincaré phase in radians, in [0, 2π): section points at Ωt = phase + 2πk.
     samples_per_period : int
         Dense-output samples per forcing period over the window (0 for none).
+    t_eval : array_like, optional
+        Sorted times at which to sample instead, anywhere in [phase/Ω, t_end] (the transient
+        included).
     rtol, atol : float
         Local error tolerances of the DOP853 steps (Hairer's norm).
     max_steps : int, optional
@@ -103,8 +107,18 @@ def simulate(
         if code != 0:
             return _failed(model, STATUS_BY_CODE[code], t_phase, y, crossing_parts, stats, transient,
                            periods, phase, rtol, atol, check)
-    n_samples = samples_per_period * periods
-    t_eval = transient * T + np.arange(n_samples) * (T / max(samples_per_period, 1))
+    t_end = t_phase + total * T
+    if t_eval is None:
+        n_samples = samples_per_period * periods
+        t_eval = transient * T + np.arange(n_samples) * (T / max(samples_per_period, 1))
+    else:
+        t_eval = np.asarray(t_eval, dtype=float)
+        if t_eval.ndim != 1 or not np.all(np.isfinite(t_eval)) or np.any(np.diff(t_eval) < 0):
+            raise ValueError("t_eval must be a sorted 1-dimensional array of finite times")
+        if t_eval.size and (t_eval[0] < t_phase or t_eval[-1] > t_end * (1 + 1e-15)):
+            raise ValueError(f"t_eval must lie in [{t_phase:.6g}, {t_end:.6g}] (phase/Ω to the end), "
+                             f"got [{t_eval[0]:.6g}, {t_eval[-1]:.6g}]")
+        t_eval = t_eval - t_phase
     code, y_end, strobe, u_min, u_max, samples, ct, cb, cv, st, h = integrate_periods(
         y, t_phase, total, 0.0, par, harm, rtol, atol, max_steps - int(stats[:2].sum()), h, t_eval)
     stats += st
@@ -123,7 +137,7 @@ def simulate(
         period_u_min=u_min[transient:].copy(),
         period_u_max=u_max[transient:].copy(),
         crossings=_crossings(crossing_parts),
-        t_end=t_phase + total * T,
+        t_end=t_end,
         y_end=y_end,
         transient=transient,
         periods=periods,

@@ -202,7 +202,7 @@ def response_document(diagram) -> dict:
             "message": branch.message,
         })
     doc = {"parameter": name, "start": diagram.start, "stop": diagram.stop, "method": diagram.method,
-           "branches": branches, "model": model_document(diagram.model)}
+           "message": diagram.message, "branches": branches, "model": model_document(diagram.model)}
     if diagram.overlay is not None:
         doc["direct_integration"] = [
             {name: float(x), "u_max": _number(a), "u_min": _number(b), "amplitude": _number(c),

@@ -118,6 +118,8 @@ def run_response(args) -> int:
         except ImportError as exc:
             raise UsageError(f"gearpair: --method {args.method} is not available in this version") from exc
         diagram = analytic.response(model, args.method, start, stop)
+    if diagram.message.startswith("interrupted"):
+        print(f"gearpair: {diagram.message}", file=sys.stderr)
     if args.json:
         print(json.dumps(response_document(diagram)))
     if args.out is not None:

@@ -187,20 +187,24 @@ def response_diagram(model: GearPair, start: float, stop: float, *, parameter: s
     if progress:
         progress(f"{len(seeds)} seeds from {len(overlay['values'])} direct integrations")
 
-    for lam, y, n in seeds:
-        if collector.add_seed(lam, y, n) is not None and progress:
-            progress(f"branch {len(collector.branches)}: n = {n}, {len(collector.branches[-1])} points")
-
-    # Period doublings seed the 2n branches born there.
-    done = 0
-    while done < len(collector.branches):
-        branch = collector.branches[done]
-        done += 1
-        if 2 * branch.period > max_period:
-            continue
-        for sp in branch.special_points:
-            if sp.kind == "period_doubling":
-                _switch_at_period_doubling(collector, branch, sp)
+    interrupted = False
+    try:
+        for lam, y, n in seeds:
+            if collector.add_seed(lam, y, n) is not None and progress:
+                progress(f"branch {len(collector.branches)}: n = {n}, {len(collector.branches[-1])} points")
+        # Period doublings seed the 2n branches born there.
+        done = 0
+        while done < len(collector.branches):
+            branch = collector.branches[done]
+            done += 1
+            if 2 * branch.period > max_period:
+                continue
+            for sp in branch.special_points:
+                if sp.kind == "period_doubling":
+                    _switch_at_period_doubling(collector, branch, sp)
+    except KeyboardInterrupt:
+        # Keep the finished branches: a long search stopped by hand still gives its results.
+        interrupted = True
 
     order = np.argsort([-(np.max(b.amplitude) if len(b) else 0.0) for b in collector.branches], kind="stable")
     return ResponseDiagram(
@@ -211,7 +215,8 @@ def response_diagram(model: GearPair, start: float, stop: float, *, parameter: s
         branches=tuple(collector.branches[i] for i in order),
         method="exact",
         overlay={k: np.array(v, dtype=float) for k, v in overlay.items()},
-        message=(f"stopped at the budget of {max_branches} branches: more may exist"
+        message=(f"interrupted: the {len(collector.branches)} branches finished are kept" if interrupted else
+                 f"stopped at the budget of {max_branches} branches: more may exist"
                  if len(collector.branches) >= max_branches else
                  f"{len(collector.branches)} branches from {collector.seeds_tried} seeds"),
     )
