@@ -212,3 +212,20 @@ def test_continuation_in_other_parameters_agrees_with_direct_shooting(parameter,
         fresh = find_orbit(m, *branch.states[k])
         assert fresh.converged
         assert np.allclose([fresh.u0, fresh.v0], branch.states[k], atol=1e-8)
+
+
+def test_type_iv_branch_follows_the_exact_free_flight_amplitude():
+    # Type IV motions form a family (the mean B is free, paper sect. 3.4); the branch holds
+    # the mean and moves Ω. Its amplitude must be the closed form D = F/(Ω sqrt(Ω² + 4ζ²))
+    # of eq. 14, to the corrector's tolerance (orbits converged to 1e-9 relative).
+    model = _type_iv_model()
+    orbit = find_orbit(model, *_type_iv_state(0.1))
+    assert orbit.type is MotionType.IV
+    branch = continuation(orbit, "omega", (1.2, 1.6), direction=1.0, ds=0.005, ds_max=0.02)
+    assert branch.message.startswith("left the range") and len(branch) > 5
+    iv = np.array([t is MotionType.IV for t in branch.types])
+    w = branch.values[iv]
+    exact = 0.9 / (w * np.sqrt(w**2 + 4 * 0.01**2))
+    assert np.max(np.abs(branch.amplitude[iv] - exact)) < 1e-8
+    assert branch.stable[iv].all()
+    assert not [s for s in branch.special_points if s.kind == "fold"]

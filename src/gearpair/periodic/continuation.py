@@ -64,8 +64,21 @@ class _Curve:
 
 
 def _tangent(J, previous=None, direction=1.0):
-    t = np.cross(J[0], J[1])
-    t /= np.linalg.norm(t)
+    """Unit null vector of the 2x3 Jacobian, oriented along ``previous`` or ``direction``.
+
+    On a type IV branch the two rows are dependent (free flight with zero mean load: the
+    velocity condition implies the displacement one) and the null space is a plane holding
+    the free shift of the mean, (1, 0, 0); the tangent is then taken in that plane
+    orthogonal to the shift, i.e. the mean is held while the parameter moves.
+    """
+    _, sing, Vt = np.linalg.svd(J)
+    if sing[1] <= 1e-8 * max(sing[0], 1e-300):
+        plane = Vt[1:]
+        t = plane.T @ np.linalg.lstsq(plane.T, np.array([0.0, 0.0, 1.0]), rcond=None)[0]
+        t -= t[0] * np.array([1.0, 0.0, 0.0])
+    else:
+        t = Vt[2]
+    t = t / np.linalg.norm(t)
     if previous is not None:
         return t if np.dot(t, previous) >= 0.0 else -t
     return t if t[2] * direction >= 0.0 else -t
@@ -186,10 +199,9 @@ def continuation(orbit: PeriodicOrbit, parameter: str = "omega", bounds: tuple[f
                 break
             A = np.vstack([J, t])
             rhs = -np.concatenate([G, [np.dot(t, X_new - X_pred)]])
-            try:
-                X_new = X_new + np.linalg.solve(A, rhs)
-            except np.linalg.LinAlgError:
-                break
+            # Least squares: minimum-norm corrections where the system is singular (the free
+            # mean of a type IV motion), the plain solution elsewhere.
+            X_new = X_new + np.linalg.lstsq(A, rhs, rcond=1e-13)[0]
         if not converged:
             ds *= 0.5
             if ds < ds_min:

@@ -14,7 +14,7 @@ import numpy as np
 from .._validate import count, real
 from ..integrate import simulate
 from ..model import GearPair
-from ..results import Branch, ResponseDiagram
+from ..results import Branch, MotionType, ResponseDiagram
 from ..steady_state import steady_state
 from .continuation import continuation, join
 from .parameters import check_parameter, with_parameter
@@ -60,6 +60,12 @@ def _on_branch(branch: Branch, model: GearPair, lam: float, states: np.ndarray, 
     return False
 
 
+def _has_type_iv_at(branch: Branch, lam: float) -> bool:
+    v = branch.values
+    return any((v[k] - lam) * (v[k + 1] - lam) <= 0.0 and branch.types[k] is MotionType.IV
+               for k in range(len(branch) - 1))
+
+
 def _section_points(model, y, period, phase):
     """The n section points of an n-periodic orbit, starting with y."""
     points = [np.asarray(y, dtype=float)]
@@ -99,6 +105,8 @@ class _Collector:
                for y in known):
             return None
         known.append(states[0])
+        if orbit.type is MotionType.IV and any(_has_type_iv_at(b, lam) for b in self.branches):
+            return None  # type IV motions differ only by their free mean: one branch shows them
         if any(b.period == period and _on_branch(b, model, lam, states, self.phase) for b in self.branches):
             return None
         ds = min(0.01, self.ds_max)
