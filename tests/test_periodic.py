@@ -229,3 +229,16 @@ def test_type_iv_branch_follows_the_exact_free_flight_amplitude():
     assert np.max(np.abs(branch.amplitude[iv] - exact)) < 1e-8
     assert branch.stable[iv].all()
     assert not [s for s in branch.special_points if s.kind == "fold"]
+
+
+def test_period_doubling_cascade_returns_the_doubled_chain():
+    from gearpair.periodic.response import period_doubling_cascade
+
+    model = preset("fig10", omega=0.2262)
+    start = simulate(preset("fig10", omega=0.226), 0.0, 0.0, transient=2500, periods=1, samples_per_period=0)
+    orbit = find_orbit(model, *start.y_end)
+    chain = period_doubling_cascade(orbit, "omega", (0.2250, 0.2263), levels=1)
+    assert [b.period for b in chain] == [1, 2]
+    pd = [s.value for s in chain[0].special_points if s.kind == "period_doubling"]
+    # The doubled branch starts where its parent doubles (within one continuation step).
+    assert abs(chain[1].values.max() - max(pd)) < 2e-4

@@ -249,3 +249,38 @@ def _switch_at_period_doubling(collector: _Collector, branch: Branch, sp) -> Non
             for sign in (1.0, -1.0):
                 if collector.add_seed(lam_try, y + sign * amp * e, 2 * branch.period) is not None:
                     return
+
+
+def period_doubling_cascade(orbit, parameter: str = "omega", bounds: tuple[float, float] | None = None, *,
+                            direction: float = -1.0, levels: int = 3, ds_max: float = 2e-4,
+                            max_points: int = 3000) -> list[Branch]:
+    """Follow a cascade: continue ``orbit``, switch at its first period doubling onto the 2n
+    branch, continue that, and so on for ``levels`` doublings.
+
+    Returns the branches in order (periods n, 2n, 4n, ...); the list ends early when a
+    branch has no period doubling in ``bounds`` or the switch fails. Each branch's first
+    period doubling in ``direction`` is the one followed.
+    """
+    count("levels", levels, 1, 8)
+    model = orbit.model
+    check_parameter(model, parameter)
+    if bounds is None:
+        raise ValueError("bounds must be given as (low, high)")
+    low, high = min(bounds), max(bounds)
+    collector = _Collector(model, parameter, low, high, orbit.phase, ds_max, max_points, max_branches=levels + 1)
+    branch = continuation(orbit, parameter, (low, high), direction=direction, ds=min(ds_max, 0.01),
+                          ds_max=ds_max, max_points=max_points)
+    collector.branches.append(branch)
+    chain = [branch]
+    for _ in range(levels):
+        doublings = [s for s in branch.special_points if s.kind == "period_doubling"]
+        if not doublings:
+            break
+        first = max(doublings, key=lambda s: s.value * -direction)
+        before = len(collector.branches)
+        _switch_at_period_doubling(collector, branch, first)
+        if len(collector.branches) == before:
+            break
+        branch = collector.branches[-1]
+        chain.append(branch)
+    return chain
