@@ -149,19 +149,31 @@ def test_empty_range_and_unknown_parameter_are_refused():
         response_diagram(GearPair(zeta=0.02, omega=0.5), 0.1, 0.2, parameter="eps")
 
 
-def test_join_keeps_special_points_in_order():
+def test_special_points_read_in_joined_order_and_folds_are_located_precisely():
     model = preset("fig5")
     orbit = find_orbit(model, *simulate(model, 0.0, 0.0, transient=300, periods=1, samples_per_period=0).y_end)
-    back = continuation(orbit, "omega", (0.5, 0.7), direction=-1.0, ds_max=0.01)
-    fwd = continuation(orbit, "omega", (0.5, 0.7), direction=1.0, ds_max=0.01)
-    branch = join(back, fwd)
-    assert len(branch) == len(back) + len(fwd) - 1
-    assert branch.values[len(back) - 1] == pytest.approx(0.61)
-    idx = [s.index for s in branch.special_points]
+
+    def branch(ds_max):
+        halves = [continuation(orbit, "omega", (0.5, 0.7), direction=d, ds=min(0.01, ds_max), ds_max=ds_max)
+                  for d in (-1.0, 1.0)]
+        return halves[0], join(*halves)
+
+    back, coarse = branch(0.0325)
+    assert coarse.values[len(back) - 1] == pytest.approx(0.61)
+    idx = [sp.index for sp in coarse.special_points]
     assert idx == sorted(idx)
-    for s in branch.special_points:
-        lo, hi = sorted(branch.values[s.index:s.index + 2])
-        assert lo - 1e-9 <= s.value <= hi + 1e-9
+    for sp in coarse.special_points:
+        if sp.kind == "grazing":  # the label names the types on either side, in joined order
+            k = sp.index
+            assert sp.detail.startswith(f"type {coarse.types[k]} -> {coarse.types[k + 1]}")
+    # Folds from steps of 0.0325 (refined by 16 short steps) against steps of 0.005: the
+    # refined location is good to ~(0.0325/16)² ≈ 4e-6.
+    _, fine = branch(0.005)
+    coarse_folds = sorted(sp.value for sp in coarse.special_points if sp.kind == "fold")
+    fine_folds = [sp.value for sp in fine.special_points if sp.kind == "fold"]
+    assert len(coarse_folds) >= 2
+    for value in coarse_folds:
+        assert min(abs(value - f) for f in fine_folds) < 1e-5
 
 
 def test_period_doubling_is_located_and_the_doubled_branch_followed():

@@ -20,9 +20,9 @@ present; ``[simulate]`` is optional.  No other tables or top-level keys are allo
     ``M2_sin``, ``e_cos``, ``e_sin`` (arrays of numbers).
 
 ``[simulate]`` -- options for the integrator, returned as a dict of the keys present:
-    ``u0``, ``v0`` (initial state), ``transient`` (periods discarded), ``rtol``, ``atol``,
-    ``poincare_phase`` (numbers); ``periods`` (periods recorded) and ``samples_per_period``
-    (integers).  Only their types are checked here; the integrator checks their values.
+    ``u0``, ``v0`` (initial state), ``rtol``, ``atol``, ``poincare_phase`` (numbers);
+    ``transient`` (periods discarded), ``periods`` (periods recorded) and
+    ``samples_per_period`` (integers).  Only their types are checked here; the integrator checks their values.
 
 A number may be written as a TOML integer or float; booleans are not numbers.
 
@@ -71,8 +71,8 @@ _SCHEMA: dict[str, dict[str, str]] = {
     },
     "physical": {**dict.fromkeys(_PHYSICAL_NUMBERS, _NUMBER), **dict.fromkeys(_PHYSICAL_ARRAYS, _NUMBERS)},
     "simulate": {
-        **dict.fromkeys(("u0", "v0", "transient", "rtol", "atol", "poincare_phase"), _NUMBER),
-        **dict.fromkeys(("periods", "samples_per_period"), _INTEGER),
+        **dict.fromkeys(("u0", "v0", "rtol", "atol", "poincare_phase"), _NUMBER),
+        **dict.fromkeys(("transient", "periods", "samples_per_period"), _INTEGER),
     },
 }
 _REQUIRED = {

@@ -100,12 +100,12 @@ def simulate(
     h = 0.0
     if t_phase > 0.0:
         # Reach the section phase first: every period after that starts on the section.
-        code, y, _, _, _, _, ct, cb, cv, st, h = integrate_periods(
+        code, y, _, _, _, _, ct, cb, cv, st, h, reached = integrate_periods(
             y, 0.0, 0, t_phase, par, harm, rtol, atol, max_steps, h, no_samples)
         stats += st
         crossing_parts.append((ct, cb, cv))
         if code != 0:
-            return _failed(model, STATUS_BY_CODE[code], t_phase, y, crossing_parts, stats, transient,
+            return _failed(model, STATUS_BY_CODE[code], reached, y, crossing_parts, stats, transient,
                            periods, phase, rtol, atol, check)
     t_end = t_phase + total * T
     if t_eval is None:
@@ -119,14 +119,16 @@ def simulate(
             raise ValueError(f"t_eval must lie in [{t_phase:.6g}, {t_end:.6g}] (phase/Ω to the end), "
                              f"got [{t_eval[0]:.6g}, {t_eval[-1]:.6g}]")
         t_eval = t_eval - t_phase
-    code, y_end, strobe, u_min, u_max, samples, ct, cb, cv, st, h = integrate_periods(
+    code, y_end, strobe, u_min, u_max, samples, ct, cb, cv, st, h, reached = integrate_periods(
         y, t_phase, total, 0.0, par, harm, rtol, atol, max_steps - int(stats[:2].sum()), h, t_eval)
     stats += st
     crossing_parts.append((ct + t_phase, cb, cv))
     status = STATUS_BY_CODE[code]
     if not status.ok:
-        return _failed(model, status, t_phase + (strobe.shape[0] - 1) * T, y_end, crossing_parts,
+        return _failed(model, status, t_phase + reached, y_end, crossing_parts,
                        stats, transient, periods, phase, rtol, atol, check)
+    if np.isnan(samples).any():
+        raise RuntimeError("internal error: a requested sample was not produced")
     return Trajectory(
         model=model,
         t=t_phase + t_eval,

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -22,12 +23,22 @@ def _number(x: float) -> float | None:
     return x if math.isfinite(x) else None
 
 
+def check_writable(option: str, path: Path) -> Path:
+    """Refuse, before any work, an output whose folder does not exist or cannot be written."""
+    folder = path.parent if str(path.parent) else Path(".")
+    if not folder.is_dir():
+        raise ValueError(f"{option} must be in an existing folder, got {str(path)!r}")
+    if not os.access(folder, os.W_OK):
+        raise ValueError(f"{option} must be in a writable folder, got {str(path)!r}")
+    return path
+
+
 def check_data_path(path: str | Path) -> Path:
     """Refuse a data file name whose format is unknown, before any work is done."""
     path = Path(path)
     if path.suffix.lower() not in DATA_SUFFIXES:
         raise ValueError(f"--out must end in {' or '.join(DATA_SUFFIXES)}, got {str(path)!r}")
-    return path
+    return check_writable("--out", path)
 
 
 def model_document(model: GearPair) -> dict:

@@ -13,10 +13,12 @@ __all__ = ["check_plot_path", "plot_trajectory"]
 
 def check_plot_path(path: str | Path) -> Path:
     """Refuse a plot file name matplotlib cannot write, before any work is done."""
+    from .io import check_writable
+
     path = Path(path)
     if path.suffix.lower() not in (".png", ".pdf", ".svg"):
         raise ValueError(f"--plot must end in .png, .pdf or .svg, got {str(path)!r}")
-    return path
+    return check_writable("--plot", path)
 
 
 def _title(trajectory: Trajectory, steady: SteadyState | None) -> str:

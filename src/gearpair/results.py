@@ -171,9 +171,15 @@ class SteadyState:
 NEUTRAL_TOL = 1e-8
 
 
-def is_stable(multipliers) -> np.ndarray:
-    """Stable: every multiplier inside the unit circle (or on it to NEUTRAL_TOL)."""
-    return np.all(np.abs(multipliers) < 1.0 + NEUTRAL_TOL, axis=-1)
+def is_stable(multipliers, types=None) -> np.ndarray:
+    """Stable: every multiplier inside the unit circle; for type IV motions, on it to NEUTRAL_TOL.
+
+    ``types`` holds the motion type of each row of ``multipliers`` (None: not type IV).
+    """
+    modulus = np.max(np.abs(np.atleast_2d(multipliers)), axis=-1)
+    neutral = np.array([t is MotionType.IV for t in types]) if types is not None else False
+    stable = np.where(neutral, modulus < 1.0 + NEUTRAL_TOL, modulus < 1.0)
+    return stable if np.ndim(multipliers) > 1 else bool(stable[0])
 
 
 @dataclass(frozen=True)
@@ -232,8 +238,9 @@ class PeriodicOrbit:
 
     @property
     def stable(self) -> bool:
-        """Every multiplier inside the unit circle (a type IV motion's neutral 1 included)."""
-        return bool(is_stable(self.multipliers))
+        """Converged, and every multiplier inside the unit circle (a type IV motion's
+        neutral 1 included)."""
+        return self.converged and bool(is_stable(self.multipliers, [self.type]))
 
 
 @dataclass(frozen=True)

@@ -51,6 +51,8 @@ _MAX_ROOT_ITER = 60
 # Crossings closer together than this (in time) count as zero-length segments.
 _ZERO_SEGMENT = 1e-13
 _MAX_ZERO_SEGMENTS = 8
+# Points at which v is scanned for sign changes inside a step where u'' changes sign.
+_SCAN = 8
 
 
 @jit
@@ -281,7 +283,8 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
     Returns
     -------
     status, y_end, strobe (n_periods + 1, n), u_min, u_max (per period, n_periods + 1 with the
-    tail), samples (M, n), crossing_t (elapsed), crossing_b (±1), crossing_v, stats, h_last
+    tail), samples (M, n), crossing_t (elapsed), crossing_b (±1), crossing_v, stats, h_last,
+    elapsed (the time reached: the whole span on success, less when stopped early)
     """
     n = y0.shape[0]
     T = 2.0 * math.pi / par[1]
@@ -304,6 +307,8 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
     f_new = np.empty(n)
     f_try = np.empty(n)
     ytmp = np.empty(n)
+    theta_ext = np.empty(_SCAN)
+    u_ext = np.empty(_SCAN)
 
     w, f = stiffness_and_force(t0, par, harm)
     region = region_of(y[0], y[1], f - 2.0 * par[0] * y[1])
@@ -315,6 +320,7 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
     h_region = np.full(3, np.inf)
     strobe[0, :] = y
     i_eval = 0
+    elapsed = 0.0
     status = SUCCESS
     zero_segments = 0
 
@@ -352,40 +358,52 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
             if not last or factor < 1.0:
                 h = h_try * factor
             stats[STEPS] += 1
-            h_region[region + 1] = h_try
 
-            # Does u leave the region inside this step? u is monotone between extrema of u,
-            # i.e. between sign changes of v, so only the first monotone piece that ends
-            # outside can hold the first exit.
+            # Extrema of u inside the step (zeros of v) cut it into pieces on which u is
+            # monotone; the first piece that ends outside the region holds the first exit.
+            # v can vanish inside the step when it changes sign, or (twice) when u'' does:
+            # then v is scanned on the continuous extension at _SCAN points.
             have_dense = False
-            theta_m = -1.0
-            u_m = 0.0
-            if (y[1] > 0.0) != (y_new[1] > 0.0) and y[1] != 0.0 and y_new[1] != 0.0:
+            n_ext = 0
+            if ((y[1] > 0.0) != (y_new[1] > 0.0)) or ((f_old[1] > 0.0) != (f_new[1] > 0.0)):
                 _dense(t0 + e, y, y_new, f_old, f_new, h_try, region, par, harm, K, ytmp, F)
                 stats[RHS_EVALS] += N_STAGES_DENSE - N_STAGES - 1
                 stats[DENSE] += 1
                 have_dense = True
-                theta_m = _dense_root(F, y, 1, 0.0, 0.0, 1.0, y[1], y_new[1])
-                u_m = _dense_component(F, y, theta_m, 0)
+                th_prev = 0.0
+                v_prev = y[1]
+                for q in range(1, _SCAN + 1):
+                    th = q / _SCAN
+                    v_q = y_new[1] if q == _SCAN else _dense_component(F, y, th, 1)
+                    if v_prev != 0.0 and v_q != 0.0 and (v_prev > 0.0) != (v_q > 0.0):
+                        theta_ext[n_ext] = _dense_root(F, y, 1, 0.0, th_prev, th, v_prev, v_q)
+                        u_ext[n_ext] = _dense_component(F, y, theta_ext[n_ext], 0)
+                        n_ext += 1
+                    th_prev = th
+                    v_prev = v_q
             theta_x = -1.0
             target = 0.0
-            if theta_m > 0.0:
-                target = _exit_target(region, u_m)
-                if target != 0.0:
-                    theta_x = _dense_root(F, y, 0, target, 0.0, theta_m, y[0] - target, u_m - target)
-                else:
-                    target = _exit_target(region, y_new[0])
-                    if target != 0.0:
-                        theta_x = _dense_root(F, y, 0, target, theta_m, 1.0, u_m - target, y_new[0] - target)
-            else:
-                target = _exit_target(region, y_new[0])
+            n_passed = n_ext  # extrema of u before the exit (all of them if there is none)
+            lo = 0.0
+            u_lo = y[0]
+            for piece in range(n_ext + 1):
+                hi = theta_ext[piece] if piece < n_ext else 1.0
+                u_hi = u_ext[piece] if piece < n_ext else y_new[0]
+                target = _exit_target(region, u_hi)
                 if target != 0.0:
                     if not have_dense:
                         _dense(t0 + e, y, y_new, f_old, f_new, h_try, region, par, harm, K, ytmp, F)
                         stats[RHS_EVALS] += N_STAGES_DENSE - N_STAGES - 1
                         stats[DENSE] += 1
                         have_dense = True
-                    theta_x = _dense_root(F, y, 0, target, 0.0, 1.0, y[0] - target, y_new[0] - target)
+                    theta_x = _dense_root(F, y, 0, target, lo, hi, u_lo - target, u_hi - target)
+                    n_passed = piece
+                    break
+                lo = hi
+                u_lo = u_hi
+            for q in range(n_passed):
+                u_min[period] = min(u_min[period], u_ext[q])
+                u_max[period] = max(u_max[period], u_ext[q])
 
             h_done = h_try
             if target != 0.0:
@@ -413,12 +431,8 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
                             y_try[i] -= dt * f_try[i]
                 y_try[0] = target
                 last = False
-                if theta_m > 0.0 and theta_m < theta_x:
-                    u_min[period] = min(u_min[period], u_m)
-                    u_max[period] = max(u_max[period], u_m)
-            elif theta_m > 0.0:
-                u_min[period] = min(u_min[period], u_m)
-                u_max[period] = max(u_max[period], u_m)
+            else:
+                h_region[region + 1] = h_try
 
             # Dense samples falling inside the part of the step actually taken.
             while i_eval < t_eval.shape[0] and t_eval[i_eval] <= base + e + h_done:
@@ -427,9 +441,9 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
                     stats[RHS_EVALS] += N_STAGES_DENSE - N_STAGES - 1
                     stats[DENSE] += 1
                     have_dense = True
-                theta = (t_eval[i_eval] - base - e) / h_try
+                theta = min(max((t_eval[i_eval] - base - e) / h_try, 0.0), 1.0)
                 for i in range(n):
-                    samples[i_eval, i] = _dense_component(F, y, max(theta, 0.0), i)
+                    samples[i_eval, i] = _dense_component(F, y, theta, i)
                 i_eval += 1
 
             if target != 0.0:
@@ -454,6 +468,7 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
                 f_old[:] = f_new
             u_min[period] = min(u_min[period], y[0])
             u_max[period] = max(u_max[period], y[0])
+            elapsed = base + e
             if not math.isfinite(y[0]) or not math.isfinite(y[1]):
                 status = NOT_FINITE
                 break
@@ -465,5 +480,10 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
         strobe = strobe[: period + 1]
         u_min = u_min[: period + 1]
         u_max = u_max[: period + 1]
+    else:
+        # Samples at the final time itself, which rounding can leave past the last step.
+        while i_eval < t_eval.shape[0] and t_eval[i_eval] <= elapsed * (1.0 + 1e-12) + 1e-12:
+            samples[i_eval, :] = y
+            i_eval += 1
     return (status, y, strobe, u_min, u_max, samples, cross_t[:n_cross].copy(),
-            cross_b[:n_cross].copy(), cross_v[:n_cross].copy(), stats, h)
+            cross_b[:n_cross].copy(), cross_v[:n_cross].copy(), stats, h, elapsed)

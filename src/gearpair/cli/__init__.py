@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+import warnings
 
 from .options import Parser, UsageError
 
@@ -38,8 +39,14 @@ def main(argv=None) -> int:
         if args.command is None:
             parser.print_help()
             return 2
-        return args.run(args)
+        with warnings.catch_warnings():
+            # Overflow warnings of a diverging solve would add lines; its message says it all.
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return args.run(args)
     except (UsageError, ValueError, OSError) as exc:
         message = " ".join(str(exc).split())
         print(message if message.startswith("gearpair") else f"gearpair: error: {message}", file=sys.stderr)
         return 2
+    except RuntimeError as exc:  # a solver that failed (IntegrationError, ShootingError, ...)
+        print(f"gearpair: {' '.join(str(exc).split())}", file=sys.stderr)
+        return 1

@@ -60,7 +60,7 @@ def run_orbit(args) -> int:
     period = args.period
     if args.u0 is None:
         from ..integrate import simulate
-        from ..steady_state import steady_state
+        from ..steady import steady_state
 
         tr = simulate(model, transient=args.transient, periods=64, phase=args.phase, samples_per_period=0,
                       check=True)
@@ -70,7 +70,7 @@ def run_orbit(args) -> int:
             period = s.period or s.best_period
     else:
         guess = (args.u0, args.v0)
-    orbit = find_orbit(model, float(guess[0]), float(guess[1]), period=period or 1, phase=args.phase,
+    orbit = find_orbit(model, float(guess[0]), float(guess[1]), period=1 if period is None else period, phase=args.phase,
                        tol=args.tol, max_iter=args.max_iter)
     if args.json:
         print(json.dumps(orbit_document(orbit), indent=1))
@@ -105,6 +105,7 @@ def run_response(args) -> int:
         check_plot_path(args.plot)
     parameter, (start, stop) = _range(args)
     model, _ = model_from_args(args)
+    status = 0
     if args.method == "exact":
         from ..periodic.response import response_diagram
 
@@ -120,20 +121,21 @@ def run_response(args) -> int:
         diagram = analytic.response(model, args.method, start, stop)
     if diagram.message.startswith("interrupted"):
         print(f"gearpair: {diagram.message}", file=sys.stderr)
-    if args.json:
-        print(json.dumps(response_document(diagram)))
+        status = 130
     if args.out is not None:
         save_response(diagram, args.out)
     if args.plot is not None:
         from ..plotting import plot_response
 
         plot_response(diagram, args.plot, args.quantity)
+    if args.json:
+        print(json.dumps(response_document(diagram)))
     if not args.json:
         for i, b in enumerate(diagram.branches):
             kinds = ", ".join(f"{s.kind} at {s.value:.6g}" for s in b.special_points) or "none"
             print(f"branch {i}: period {b.period}, {len(b)} points, {parameter} in "
                   f"[{b.values.min():.6g}, {b.values.max():.6g}]; special points: {kinds}")
-    return 0
+    return status
 
 
 def _progress():

@@ -27,7 +27,7 @@ def run(args) -> int:
     from ..integrate import simulate
     from ..io import check_data_path, save_trajectory, simulation_document
     from ..plotting import check_plot_path
-    from ..steady_state import steady_state
+    from ..steady import steady_state
 
     if args.out is not None:
         check_data_path(args.out)
@@ -41,9 +41,9 @@ def run(args) -> int:
     v0 = options.pop("v0", 0.0)
     trajectory = simulate(model, u0, v0, **options)
     steady = steady_state(trajectory, tol=args.tol) if trajectory.status.ok else None
-    if args.json:
-        print(json.dumps(simulation_document(trajectory, steady), indent=1))
     if not trajectory.status.ok:
+        if args.json:
+            print(json.dumps(simulation_document(trajectory, steady), indent=1))
         print(f"gearpair: {trajectory.message}", file=sys.stderr)
         return 1
     if args.out is not None:
@@ -52,7 +52,9 @@ def run(args) -> int:
         from ..plotting import plot_trajectory
 
         plot_trajectory(trajectory, args.plot, steady)
-    if not args.json:
+    if args.json:
+        print(json.dumps(simulation_document(trajectory, steady), indent=1))
+    else:
         print(_summary(trajectory, steady, args))
     return 0
 

@@ -16,12 +16,14 @@ grazing, not as a smooth bifurcation.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from .._validate import count
 from ..model import GearPair
 from ..results import Branch, PeriodicOrbit, SpecialPoint, is_stable
-from ..steady_state import motion_type
+from ..steady import motion_type
 from .parameters import check_parameter, parameter_value, with_parameter
 from .shooting import stroboscopic_map
 
@@ -58,7 +60,10 @@ class _Curve:
         y, lam = X[:2], X[2]
         P, M, out = self.map(y, lam, jacobian=True)
         d = 1e-6 * max(1.0, abs(lam))
-        dP = (self.map(y, lam + d)[0] - self.map(y, lam - d)[0]) / (2.0 * d)
+        try:
+            dP = (self.map(y, lam + d)[0] - self.map(y, lam - d)[0]) / (2.0 * d)
+        except ValueError:  # λ - d outside the parameter's domain (e.g. ζ = 0): one-sided
+            dP = (self.map(y, lam + d)[0] - P) / d
         J = np.column_stack([M - np.eye(2), dP])
         return P - y, J, M, out
 
@@ -84,11 +89,69 @@ def _tangent(J, previous=None, direction=1.0):
     return t if t[2] * direction >= 0.0 else -t
 
 
-def _closes_after(curve: _Curve, point: _Point, n: int) -> bool:
-    """Whether the orbit through this point already closes after n periods."""
+def _advance(curve: _Curve, X, t, ds, tol):
+    """One predictor-corrector step of length ds along t from X, or None if it fails.
+
+    Returns (X_new, J, M, kernel output, corrector iterations).
+    """
+    X_pred = X + ds * t
+    X_new = X_pred.copy()
+    for iteration in range(8):
+        try:
+            G, J, M, out = curve.evaluate(X_new)
+        except (RuntimeError, ValueError):  # left the model's domain (e.g. ζ < 0)
+            return None
+        if np.linalg.norm(G) <= tol * max(1.0, np.linalg.norm(X_new[:2])) and iteration > 0:
+            return X_new, J, M, out, iteration
+        A = np.vstack([J, t])
+        rhs = -np.concatenate([G, [np.dot(t, X_new - X_pred)]])
+        # Least squares: minimum-norm corrections where the system is singular (the free
+        # mean of a type IV motion), the plain solution elsewhere.
+        X_new = X_new + np.linalg.lstsq(A, rhs, rcond=1e-13)[0]
+    return None
+
+
+_REFINE_STEPS = 16
+
+
+def _refine_special_points(branch: Branch, curve: _Curve, points, tol) -> Branch:
+    """Relocate each fold and period doubling by stepping 1/16 of the local step across it.
+
+    The coarse location interpolates between points up to ds_max apart; next to a grazing
+    corner (where the branch bends sharply) that is off by ~ds². Walking the interval again
+    in 16 short steps brings the error down by ~16² for a few dozen integrations.
+    """
+    refined = []
+    for sp in branch.special_points:
+        if sp.kind not in ("fold", "period_doubling"):
+            refined.append(sp)
+            continue
+        k = sp.index
+        a, b = points[k], points[k + 1]
+        test = (lambda M: np.linalg.det(M - np.eye(2))) if sp.kind == "fold" else (lambda M: np.linalg.det(M + np.eye(2)))
+        span = np.linalg.norm(b.X - a.X)
+        X, f_prev, lam_prev = a.X, test(a.M), a.lam
+        t = (b.X - a.X) / span
+        value = sp.value
+        for _ in range(2 * _REFINE_STEPS):
+            step = _advance(curve, X, t, span / _REFINE_STEPS, tol)
+            if step is None:
+                break
+            X_new, J, M, _, _ = step
+            f_new = test(M)
+            if f_prev * f_new < 0.0:
+                value = lam_prev + f_prev / (f_prev - f_new) * (X_new[2] - lam_prev)
+                break
+            t = _tangent(J, previous=X_new - X)
+            X, f_prev, lam_prev = X_new, f_new, X_new[2]
+        refined.append(SpecialPoint(sp.kind, sp.index, float(value), sp.detail))
+    return dataclasses.replace(branch, special_points=tuple(refined))
+
+
+def _gap(curve: _Curve, point: _Point, n: int) -> float:
+    """|P^n(y) - y|: how far the orbit through this point is from closing after n periods."""
     model = with_parameter(curve.model, curve.parameter, point.lam)
-    P = stroboscopic_map(model, point.y, n, curve.phase)[0]
-    return bool(np.linalg.norm(P - point.y) < 1e-6 * max(1.0, np.linalg.norm(point.y)))
+    return float(np.linalg.norm(stroboscopic_map(model, point.y, n, curve.phase)[0] - point.y))
 
 
 def _passes_through(a, b, c, tol):
@@ -98,37 +161,49 @@ def _passes_through(a, b, c, tol):
     return bool(np.linalg.norm(a + s * ab - c) < tol)
 
 
-def _special_points(points, types):
-    """Folds, period doublings and grazings between consecutive points."""
+def _special_points(values, states, multipliers, u_min, u_max, types):
+    """Folds, period doublings and grazings between consecutive points of a branch.
+
+    The test functions det(M - I) = (1 - μ1)(1 - μ2) and det(M + I) = (1 + μ1)(1 + μ2) are
+    interpolated linearly in arclength; the parameter there comes from a quadratic through
+    three neighbouring points, so a fold (where λ turns) is placed beyond both points, not
+    between them.
+    """
+    X = np.column_stack([states, values])
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(X, axis=0), axis=1))])
+    mu = multipliers
+    fold = np.prod(1.0 - mu, axis=1).real
+    flip = np.prod(1.0 + mu, axis=1).real
+    types = [str(t) for t in types]
+
+    def value_at(f, k):
+        s_star = s[k - 1] + f[k - 1] / (f[k - 1] - f[k]) * (s[k] - s[k - 1])
+        j = min(max(k - 1, 1), len(s) - 2)  # three points around the interval
+        if len(s) < 3:
+            return float(np.interp(s_star, s, values))
+        coef = np.polyfit(s[j - 1:j + 2] - s[j], values[j - 1:j + 2], 2)
+        return float(np.polyval(coef, s_star - s[j]))
+
     found = []
-    fold = [np.linalg.det(p.M - np.eye(2)) for p in points]
-    flip = [np.linalg.det(p.M + np.eye(2)) for p in points]
-    for k in range(1, len(points)):
-        a, b = points[k - 1], points[k]
-
-        def at(f):  # parameter value where a linear interpolant of f vanishes
-            s = f[k - 1] / (f[k - 1] - f[k])
-            return a.lam + s * (b.lam - a.lam)
-
+    for k in range(1, len(values)):
         if types[k] != types[k - 1]:
             # The extreme that crossed a boundary locates the grazing.
-            value = b.lam
-            for ext_a, ext_b in ((a.u_min, b.u_min), (a.u_max, b.u_max)):
+            value = values[k]
+            for ext in (u_min, u_max):
                 for bound in (1.0, -1.0):
-                    if (ext_a - bound) * (ext_b - bound) < 0.0:
-                        s = (ext_a - bound) / (ext_a - ext_b)
-                        value = a.lam + s * (b.lam - a.lam)
+                    if (ext[k - 1] - bound) * (ext[k] - bound) < 0.0:
+                        frac = (ext[k - 1] - bound) / (ext[k - 1] - ext[k])
+                        value = values[k - 1] + frac * (values[k] - values[k - 1])
             jump = " (multipliers jump)" if fold[k - 1] * fold[k] < 0 or flip[k - 1] * flip[k] < 0 else ""
-            found.append(SpecialPoint("grazing", k - 1, float(value),
-                                      f"type {types[k - 1]} -> {types[k]}{jump}"))
+            found.append(SpecialPoint("grazing", k - 1, float(value), f"type {types[k - 1]} -> {types[k]}{jump}"))
             continue
         if types[k] == "IV":
             continue  # det(M - I) = 0 identically: the free-flight multiplier 1 is neutral
         if fold[k - 1] * fold[k] < 0.0:
-            found.append(SpecialPoint("fold", k - 1, float(at(fold)), "a multiplier through +1"))
+            found.append(SpecialPoint("fold", k - 1, value_at(fold, k), "a multiplier through +1"))
         if flip[k - 1] * flip[k] < 0.0:
-            found.append(SpecialPoint("period_doubling", k - 1, float(at(flip)), "a multiplier through -1"))
-    return found
+            found.append(SpecialPoint("period_doubling", k - 1, value_at(flip, k), "a multiplier through -1"))
+    return tuple(found)
 
 
 def continuation(orbit: PeriodicOrbit, parameter: str = "omega", bounds: tuple[float, float] | None = None, *,
@@ -155,9 +230,9 @@ def continuation(orbit: PeriodicOrbit, parameter: str = "omega", bounds: tuple[f
         Residual |P(y) - y| accepted by the corrector, relative to max(1, |y|).
     parent_period : int, optional
         For a branch born at a period doubling: the period n of the branch it bifurcates
-        from. Continuation stops where the orbit becomes n-periodic, i.e. where it rejoins
-        its parent (in the 2n-map the parent is also a curve of fixed points, and would
-        otherwise be followed on as a copy).
+        from. Continuation stops at the birth point, where the orbit is closest to closing
+        after n periods (past it the branch would trace the same orbits again through
+        their other section points).
     progress : callable, optional
         Called with each accepted point's parameter value.
 
@@ -184,34 +259,26 @@ def continuation(orbit: PeriodicOrbit, parameter: str = "omega", bounds: tuple[f
     G, J, M, out = curve.evaluate(X)
     points = [_Point(X[:2].copy(), lam0, M, out)]
     t = _tangent(J, direction=direction)
+    gaps = [] if parent_period is None else [_gap(curve, points[0], parent_period)]
     message = f"reached the limit of {max_points} points"
     while len(points) < max_points:
-        X_pred = points[-1].X + ds * t
-        X_new = X_pred.copy()
-        converged = False
-        for iteration in range(8):
-            try:
-                G, J, M, out = curve.evaluate(X_new)
-            except (RuntimeError, ValueError):  # left the model's domain (e.g. ζ < 0)
-                break
-            if np.linalg.norm(G) <= tol * max(1.0, np.linalg.norm(X_new[:2])) and iteration > 0:
-                converged = True
-                break
-            A = np.vstack([J, t])
-            rhs = -np.concatenate([G, [np.dot(t, X_new - X_pred)]])
-            # Least squares: minimum-norm corrections where the system is singular (the free
-            # mean of a type IV motion), the plain solution elsewhere.
-            X_new = X_new + np.linalg.lstsq(A, rhs, rcond=1e-13)[0]
-        if not converged:
+        step = _advance(curve, points[-1].X, t, ds, tol)
+        if step is None:
             ds *= 0.5
             if ds < ds_min:
                 message = f"step size fell below {ds_min:g} at {parameter} = {points[-1].lam:.6g} (corrector failed)"
                 break
             continue
+        X_new, J, M, out, iteration = step
         point = _Point(X_new[:2].copy(), float(X_new[2]), M, out)
-        if parent_period is not None and _closes_after(curve, point, parent_period):
-            message = f"rejoined its period-{parent_period} parent at {parameter} = {point.lam:.6g}"
-            break
+        if parent_period is not None:
+            # Near its birth the 2n branch approaches the parent orbit, |P^n(y) - y| -> 0,
+            # and past it comes back along the orbits' other section points: the same
+            # motions again. Stop where that distance has a minimum close to zero.
+            gaps.append(_gap(curve, point, parent_period))
+            if len(gaps) >= 3 and gaps[-3] > gaps[-2] < gaps[-1] and gaps[-2] < 10.0 * ds_max:
+                message = f"reached its birth on the period-{parent_period} branch at {parameter} = {points[-1].lam:.6g}"
+                break
         # Orient the new tangent along the secant just travelled, not the old tangent: at a
         # grazing corner the branch may turn by more than 90 degrees, and matching the old
         # tangent would then send the continuation back the way it came.
@@ -226,55 +293,63 @@ def continuation(orbit: PeriodicOrbit, parameter: str = "omega", bounds: tuple[f
         if len(points) > 10 and _passes_through(points[-2].X, point.X, points[0].X, tol=1e-4):
             message = "closed branch (returned to its first point)"
             break
-    return _branch(points, parameter, orbit.period, message)
+    branch = _branch(points, parameter, orbit.period, message)
+    return _refine_special_points(branch, curve, points, tol)
 
 
 def _branch(points, parameter, period, message) -> Branch:
-    types = tuple(motion_type(p.u_min, p.u_max) for p in points)
     multipliers = []
     for p in points:
         mu = np.linalg.eigvals(p.M).astype(complex)
         multipliers.append(mu[np.argsort(-np.abs(mu), kind="stable")])
-    multipliers = np.array(multipliers)
-    u_max = np.array([p.u_max for p in points])
-    u_min = np.array([p.u_min for p in points])
+    return _make_branch(parameter, np.array([p.lam for p in points]), np.array([p.y for p in points]),
+                        np.array(multipliers), np.array([p.u_min for p in points]),
+                        np.array([p.u_max for p in points]), period, message)
+
+
+def _make_branch(parameter, values, states, multipliers, u_min, u_max, period, message) -> Branch:
+    types = tuple(motion_type(a, b) for a, b in zip(u_min, u_max))
     return Branch(
         parameter=parameter,
-        values=np.array([p.lam for p in points]),
+        values=values,
         u_max=u_max,
         u_min=u_min,
         amplitude=0.5 * (u_max - u_min),
         types=types,
-        stable=is_stable(multipliers),
+        stable=is_stable(multipliers, types),
         multipliers=multipliers,
         period=period,
         method="exact",
-        states=np.array([p.y for p in points]),
-        special_points=tuple(_special_points(points, [str(t) for t in types])),
+        states=states,
+        special_points=_special_points(values, states, multipliers, u_min, u_max, types),
         message=message,
     )
 
 
 def join(backward: Branch, forward: Branch) -> Branch:
-    """One branch from two continuations of the same start point in opposite senses."""
+    """One branch from two continuations of the same start point in opposite senses.
+
+    The backward half is reversed; its special points get indices and labels (e.g.
+    "type I -> II") that read in the joined order.
+    """
     def cat(a, b):
         return np.concatenate([a[::-1], b[1:]])
 
     n_back = len(backward)
-    specials = [SpecialPoint(s.kind, n_back - 2 - s.index, s.value, s.detail) for s in backward.special_points]
-    specials += [SpecialPoint(s.kind, n_back - 1 + s.index, s.value, s.detail) for s in forward.special_points]
-    return Branch(
-        parameter=forward.parameter,
-        values=cat(backward.values, forward.values),
-        u_max=cat(backward.u_max, forward.u_max),
-        u_min=cat(backward.u_min, forward.u_min),
-        amplitude=cat(backward.amplitude, forward.amplitude),
-        types=tuple(backward.types[::-1]) + tuple(forward.types[1:]),
-        stable=cat(backward.stable, forward.stable),
-        multipliers=cat(backward.multipliers, forward.multipliers),
-        period=forward.period,
-        method=forward.method,
-        states=cat(backward.states, forward.states),
-        special_points=tuple(sorted(specials, key=lambda s: s.index)),
-        message=f"one end: {backward.message}; other end: {forward.message}",
-    )
+    joined = _make_branch(forward.parameter, cat(backward.values, forward.values),
+                          cat(backward.states, forward.states), cat(backward.multipliers, forward.multipliers),
+                          cat(backward.u_min, forward.u_min), cat(backward.u_max, forward.u_max), forward.period,
+                          f"one end: {backward.message}; other end: {forward.message}")
+    specials = [SpecialPoint(sp.kind, n_back - 2 - sp.index, sp.value, _reversed(sp.detail))
+                for sp in backward.special_points]
+    specials += [SpecialPoint(sp.kind, n_back - 1 + sp.index, sp.value, sp.detail) for sp in forward.special_points]
+    return dataclasses.replace(joined, special_points=tuple(sorted(specials, key=lambda sp: sp.index)))
+
+
+def _reversed(detail: str) -> str:
+    """'type A -> B ...' read the other way."""
+    if not detail.startswith("type ") or " -> " not in detail:
+        return detail
+    head, _, rest = detail[5:].partition(" -> ")
+    after, space, tail = rest.partition(" ")
+    return f"type {after} -> {head}{space}{tail}"

@@ -18,6 +18,13 @@ def check_parameter(model: GearPair, name: str) -> str:
         raise ValueError(f"parameter {name!r} needs a model in the paper's eq. 4 form "
                          f"(built with GearPair.paper or a paper preset); vary one of "
                          f"{', '.join(MODEL_PARAMETERS)} instead")
+    paper = model.paper or {}
+    if name in ("mu", "eps") and paper.get("eps") == 0.0:
+        raise ValueError(f"parameter {name!r} cannot be varied at eps = 0 (zeta = eps·mu is then fixed); "
+                         "vary zeta instead")
+    if (name == "eps" and paper.get("eps_n") is not None) or (name == "f1" and paper.get("f_n") is not None):
+        raise ValueError(f"parameter {name!r} cannot be varied in a Fig. 12 form with several harmonics; "
+                         "vary omega, zeta, f0 or theta")
     return name
 
 
@@ -48,8 +55,10 @@ def _paper_kwargs(model: GearPair, **changes) -> dict:
     p = dict(model.paper)
     kwargs = {k: p[k] for k in ("eps", "f0", "f1", "theta") if p.get(k) is not None}
     kwargs["omega"] = model.omega
-    if "mu" in changes or "eps" in changes:
-        kwargs["mu"] = changes.pop("mu", parameter_value(model, "mu"))
+    if "mu" in changes:
+        kwargs["mu"] = changes.pop("mu")
+    elif "eps" in changes:
+        kwargs["mu"] = parameter_value(model, "mu")
     else:
         kwargs["zeta"] = model.zeta
     for key in ("eps_n", "f_n"):

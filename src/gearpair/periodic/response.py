@@ -15,10 +15,10 @@ from .._validate import count, real
 from ..integrate import simulate
 from ..model import GearPair
 from ..results import Branch, MotionType, ResponseDiagram
-from ..steady_state import steady_state
+from ..steady import steady_state
 from .continuation import continuation, join
 from .parameters import check_parameter, with_parameter
-from .shooting import find_orbit, stroboscopic_map
+from .shooting import advance, find_orbit, stroboscopic_map
 
 __all__ = ["response_diagram"]
 
@@ -83,6 +83,7 @@ class _Collector:
         self.branches: list[Branch] = []
         self.seeds_tried = 0
         self.found = {}  # (parameter value, period) -> orbits already found there
+        self.failed = 0  # seeds on which shooting did not converge
 
     def add_seed(self, lam, y, period):
         if len(self.branches) >= self.max_branches:
@@ -91,6 +92,7 @@ class _Collector:
         model = with_parameter(self.model, self.parameter, lam)
         orbit = find_orbit(model, float(y[0]), float(y[1]), period=period, phase=self.phase)
         if not orbit.converged:
+            self.failed += 1
             return None
         # A seed of period n may really have a smaller period (e.g. a 2-periodic seed
         # that Newton pulled onto a 1-periodic orbit): keep it under its true period.
@@ -112,7 +114,8 @@ class _Collector:
         ds = min(0.01, self.ds_max)
         parent = period // 2 if period % 2 == 0 else None
         halves = [continuation(orbit, self.parameter, (self.low, self.high), direction=d, ds=ds,
-                               ds_max=self.ds_max, max_points=self.max_points, parent_period=parent)
+                               ds_min=min(1e-5, ds / 10.0), ds_max=self.ds_max, max_points=self.max_points,
+                               parent_period=parent)
                   for d in (-1.0, 1.0)]
         branch = join(*halves)
         self.branches.append(branch)
@@ -159,6 +162,8 @@ def response_diagram(model: GearPair, start: float, stop: float, *, parameter: s
     _check_range(start, stop)
     check_parameter(model, parameter)
     count("sweep_points", sweep_points, 2)
+    count("max_period", max_period, 1, 64)
+    count("transient", transient, 0)
     low, high = min(start, stop), max(start, stop)
     ds_max = (high - low) / 40.0 if ds_max is None else ds_max
     collector = _Collector(model, parameter, low, high, phase, ds_max, max_points, max_branches)
@@ -173,23 +178,28 @@ def response_diagram(model: GearPair, start: float, stop: float, *, parameter: s
         overlay["u_min"].append(s.u_min)
         overlay["amplitude"].append(s.amplitude)
         overlay["period"].append(s.period)
-        if s.period is not None and s.period <= max_period:
-            seeds.append((lam, tr.poincare[-1], s.period))
+        # An unsettled window still seeds its closest period: Newton decides.
+        n = s.period or (s.best_period if s.deviation < 1e-2 * max(1.0, s.amplitude) else None)
+        if n is not None and n <= max_period:
+            seeds.append((lam, tr.poincare[-1], n))
+
+    def run(lam, y):
+        # Phase 0 throughout: y_end is then a state at t = kT, a valid start at t = 0.
+        return simulate(with_parameter(model, parameter, lam), *y, transient=transient, periods=2 * max_period,
+                        samples_per_period=0)
 
     # Sweeps following the attractor, up and down.
     for values in (grid, grid[::-1]):
         y = (0.0, 0.0)
         for lam in values:
-            tr = simulate(with_parameter(model, parameter, lam), *y, transient=transient, periods=2 * max_period,
-                          phase=phase, samples_per_period=0)
+            tr = run(lam, y)
             if tr.status.ok:
                 record(lam, tr)
                 y = tr.y_end
     # A spread of initial conditions at a few values.
     for lam in grid[1::max(1, sweep_points // 6)]:
         for y in _INITIAL_STATES:
-            tr = simulate(with_parameter(model, parameter, lam), *y, transient=transient, periods=2 * max_period,
-                          phase=phase, samples_per_period=0)
+            tr = run(lam, y)
             if tr.status.ok:
                 record(lam, tr)
     if progress:
@@ -198,6 +208,9 @@ def response_diagram(model: GearPair, start: float, stop: float, *, parameter: s
     interrupted = False
     try:
         for lam, y, n in seeds:
+            if phase != 0.0:  # the seeds lie on the section Ωt = 0: carry them to the phase
+                m = with_parameter(model, parameter, lam)
+                y = advance(m, y, phase / m.omega)
             if collector.add_seed(lam, y, n) is not None and progress:
                 progress(f"branch {len(collector.branches)}: n = {n}, {len(collector.branches[-1])} points")
         # Period doublings seed the 2n branches born there.
@@ -226,7 +239,8 @@ def response_diagram(model: GearPair, start: float, stop: float, *, parameter: s
         message=(f"interrupted: the {len(collector.branches)} branches finished are kept" if interrupted else
                  f"stopped at the budget of {max_branches} branches: more may exist"
                  if len(collector.branches) >= max_branches else
-                 f"{len(collector.branches)} branches from {collector.seeds_tried} seeds"),
+                 f"{len(collector.branches)} branches from {collector.seeds_tried} seeds "
+                 f"({collector.failed} of which did not converge)"),
     )
 
 

@@ -18,7 +18,7 @@ from .._validate import count, real
 from ..integrate import _kernel_inputs
 from ..model import GearPair
 from ..results import STATUS_BY_CODE, PeriodicOrbit
-from ..steady_state import motion_type
+from ..steady import motion_type
 
 __all__ = ["find_orbit", "stroboscopic_map", "ShootingError"]
 
@@ -55,6 +55,16 @@ def stroboscopic_map(model: GearPair, y, period: int = 1, phase: float = 0.0, *,
         raise RuntimeError(STATUS_BY_CODE[out[0]].value)
     y_end = out[1]
     return y_end[:2].copy(), (y_end[2:].reshape(2, 2).copy() if jacobian else None), out
+
+
+def advance(model: GearPair, y, duration: float, rtol: float = RTOL, atol: float = ATOL) -> np.ndarray:
+    """The state ``duration`` (< T) after the state y at t = 0 (mod T)."""
+    par, harm = _kernel_inputs(model)
+    out = integrate_periods(np.asarray(y, dtype=float).copy(), 0.0, 0, duration, par, harm, rtol, atol, 10**7,
+                            0.0, _NO_SAMPLES)
+    if out[0] != 0:
+        raise RuntimeError(STATUS_BY_CODE[out[0]].value)
+    return out[1][:2].copy()
 
 
 def _check(model, u0, v0, period, phase, tol, max_iter):
@@ -105,6 +115,9 @@ def find_orbit(model: GearPair, u0: float, v0: float, *, period: int = 1, phase:
         r = P - y
         res = float(np.linalg.norm(r))
         for iterations in range(1, max_iter + 1):
+            if not (math.isfinite(res) and np.all(np.isfinite(y))):
+                message = f"Newton diverged (residual {res:.3e})"
+                break
             if res <= tol * max(1.0, float(np.linalg.norm(y))):
                 converged = True
                 iterations -= 1
@@ -124,7 +137,7 @@ def find_orbit(model: GearPair, u0: float, v0: float, *, period: int = 1, phase:
         else:
             iterations = max_iter
         if not converged and not message:
-            if res <= tol * max(1.0, float(np.linalg.norm(y))):
+            if math.isfinite(res) and res <= tol * max(1.0, float(np.linalg.norm(y))):
                 converged = True
             else:
                 message = f"Newton did not converge in {max_iter} iterations (residual {res:.3e})"
