@@ -205,3 +205,33 @@ def test_samples_at_requested_times_match_closed_form_and_are_checked():
         simulate(model, t_eval=[0.0, 11 * model.period], transient=5, periods=5)
     with pytest.raises(ValueError, match="sorted"):
         simulate(model, t_eval=[2.0, 1.0])
+
+
+def test_contact_inside_a_step_with_two_extrema_is_not_skipped():
+    # u = c - A cos Ωt in free flight (ζ = 0, f = AΩ² cos Ωt) peaks at 1.0024 once a period.
+    # At rtol = 1e-3 one step spans both the peak and the velocity's return, so v has the
+    # same sign at both ends: only a scan of v inside the step finds the contact. The count
+    # and the peak must match a tight run (the peak to the loose run's own accuracy).
+    omega, A, c = 1.5, 0.5, 0.5024
+    model = GearPair(zeta=0.0, omega=omega, forcing_cos=(A * omega**2,))
+    loose = simulate(model, c - A, 0.0, transient=0, periods=2, rtol=1e-3, atol=1e-3, samples_per_period=0)
+    tight = simulate(model, c - A, 0.0, transient=0, periods=2, rtol=1e-12, atol=1e-12, samples_per_period=0)
+    assert len(tight.crossings) == 4
+    assert len(loose.crossings) == len(tight.crossings)
+    assert np.allclose(loose.period_u_max, tight.period_u_max, atol=1e-4)
+
+
+def test_sample_at_the_final_time_and_the_time_reached_by_a_failed_run():
+    model = preset("fig5")
+    tr = simulate(model, transient=2, periods=3, t_eval=[3 * model.period, 5 * model.period])
+    assert not np.isnan(tr.u).any()
+    assert tr.u[-1] == pytest.approx(tr.y_end[0], abs=1e-12) and tr.v[-1] == pytest.approx(tr.y_end[1], abs=1e-12)
+    failed = simulate(model, transient=10, periods=10, max_steps=150)
+    assert failed.status is Status.MAX_STEPS
+    # The reported time is where the state was reached: crossings all lie before it, and a
+    # fresh integration to that time from the start reproduces the state.
+    assert np.all(failed.crossings.t <= failed.t_end + 1e-12)
+    T = model.period
+    k, rest = divmod(failed.t_end, T)
+    again = simulate(model, transient=int(k), periods=1, t_eval=[failed.t_end], rtol=1e-10, atol=1e-12)
+    assert np.allclose([again.u[0], again.v[0]], failed.y_end, atol=1e-6)
