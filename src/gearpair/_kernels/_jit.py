@@ -10,3 +10,30 @@ JIT_OPTIONS = dict(cache=True, nogil=True, error_model="numpy")
 def jit(func):
     """Compile ``func`` with the project's numba options."""
     return njit(**JIT_OPTIONS)(func)
+
+
+def refresh_stale_cache(*dispatchers) -> None:
+    """Drop the on-disk numba cache of ``dispatchers`` when any kernel source changed.
+
+    numba keys a cached function on its own file only: a kernel that calls functions of
+    another file (the integrator calls rhs.py and reads tableau.py; the global-dynamics
+    kernels call the integrator) would otherwise keep running the code it was first
+    compiled with after that file is edited or upgraded. A stamp (hash of the kernel
+    sources) kept beside each cache says which sources it was built from.
+    """
+    import hashlib
+    from pathlib import Path
+
+    sources = sorted(Path(__file__).parent.glob("*.py"))
+    digest = hashlib.sha256(b"".join(p.read_bytes() for p in sources)).hexdigest()
+    for d in dispatchers:
+        cache = getattr(d, "_cache", None)
+        if cache is None or not hasattr(cache, "flush"):
+            continue
+        try:
+            stamp = Path(cache.cache_path) / f"{d.py_func.__name__}.kernels-sha256"
+            if not stamp.exists() or stamp.read_text() != digest:
+                cache.flush()
+                stamp.write_text(digest)
+        except OSError:  # read-only installation: numba then does not cache either
+            pass

@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from ._jit import jit
+from ._jit import jit, refresh_stale_cache
 from .rhs import cos_sin_small, harmonic_sums, rhs, rhs_given, stiffness_and_force
 from .tableau import (
     A,
@@ -487,3 +487,6 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
             i_eval += 1
     return (status, y, strobe, u_min, u_max, samples, cross_t[:n_cross].copy(),
             cross_b[:n_cross].copy(), cross_v[:n_cross].copy(), stats, h, elapsed)
+
+
+refresh_stale_cache(integrate_periods)
