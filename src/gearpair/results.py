@@ -337,3 +337,234 @@ class ResponseDiagram:
     method: str
     overlay: dict | None = None
     message: str = ""
+
+
+# ----------------------------------------------------------------------------- global dynamics
+# (gearpair.dynamics: orbit diagrams, Lyapunov exponents, basins, parameter maps)
+
+
+@dataclass(frozen=True)
+class LyapunovExponents:
+    """Both Lyapunov exponents of the flow of eq. 2 along one trajectory.
+
+    From the variational equations integrated along the piecewise trajectory (the saltation
+    matrix at u = ±1 is the identity), re-orthonormalized by Gram–Schmidt at every
+    Poincaré section; exponents are per unit of the normalized time t.
+
+    Attributes
+    ----------
+    model : GearPair
+    exponents : ndarray, shape (2,)
+        λ1 >= λ2.
+    error : ndarray, shape (2,)
+        Convergence estimate: standard error of the mean over ``blocks`` equal blocks of
+        the window (the spread of the block estimates divided by √blocks).
+    history : ndarray, shape (periods, 2)
+        Running estimates after each sampled period (same order as ``exponents``).
+    blocks : int
+    u0, v0 : float
+        Initial state on the section.
+    phase : float
+    transient, periods : int
+    rtol, atol : float
+    final_state : ndarray, shape (2,)
+    poincare : ndarray, shape (periods, 2)
+    status : Status
+    """
+
+    model: GearPair
+    exponents: np.ndarray
+    error: np.ndarray
+    history: np.ndarray
+    blocks: int
+    u0: float
+    v0: float
+    phase: float
+    transient: int
+    periods: int
+    rtol: float
+    atol: float
+    final_state: np.ndarray
+    poincare: np.ndarray
+    status: Status = Status.SUCCESS
+
+    @property
+    def sum(self) -> float:
+        """λ1 + λ2; equals -2ζ exactly (Liouville), up to the integration error."""
+        return float(np.sum(self.exponents))
+
+    @property
+    def message(self) -> str:
+        return self.status.value
+
+
+@dataclass(frozen=True)
+class BifurcationDiagram:
+    """An orbit diagram: a sweep of one parameter following the attractor.
+
+    Point i starts from the final state of point i - 1 (the first from ``u0, v0``), on the
+    section Ωt ≡ ``phase``; ``transient`` periods are discarded and ``periods`` Poincaré
+    points sampled. Arrays have one entry per point, in sweep order.
+
+    Attributes
+    ----------
+    model : GearPair
+        The model at the first value.
+    parameter : str
+        The swept parameter ("omega", "f0", "eps", ...).
+    values : ndarray, shape (N,)
+    poincare : ndarray, shape (N, periods, 2)
+        (u, u') at the sampled sections.
+    period : ndarray of int, shape (N,)
+        n of the Poincaré sequence, 0 where not periodic to ``tol``.
+    types : tuple of MotionType or None
+    u_max, u_min : ndarray, shape (N,)
+        Extremes of u over the window (dense output).
+    deviation : ndarray, shape (N,)
+        max_k |P_{k+n} - P_k| for the reported (or closest) n.
+    final_states : ndarray, shape (N, 2)
+    status : tuple of Status
+    lyapunov, lyapunov_error : ndarray, shape (N, 2), or None
+        Exponents (λ1 >= λ2) along the window and their convergence estimates, if asked.
+    u0, v0, phase : float
+    transient, periods : int
+    rtol, atol, tol : float
+    message : str
+        Why the sweep ended.
+    """
+
+    model: GearPair
+    parameter: str
+    values: np.ndarray
+    poincare: np.ndarray
+    period: np.ndarray
+    types: tuple
+    u_max: np.ndarray
+    u_min: np.ndarray
+    deviation: np.ndarray
+    final_states: np.ndarray
+    status: tuple
+    lyapunov: np.ndarray | None
+    lyapunov_error: np.ndarray | None
+    u0: float
+    v0: float
+    phase: float
+    transient: int
+    periods: int
+    rtol: float
+    atol: float
+    tol: float
+    message: str = ""
+
+    def __len__(self) -> int:
+        return int(self.values.shape[0])
+
+    @property
+    def periodic(self) -> np.ndarray:
+        return self.period > 0
+
+
+@dataclass(frozen=True)
+class Attractor:
+    """One attractor reached from a grid of initial states.
+
+    label : int
+        Its number in the basin map (0, 1, ...); ``-1`` marks failed integrations.
+    period : int or None
+        n, or None for the points whose windows are not periodic (chaotic or unsettled).
+    type : MotionType or None
+    points : ndarray, shape (n, 2)
+        Its Poincaré points (the last n of a representative window).
+    fraction : float
+        Share of the grid attracted to it.
+    u_max, u_min : float
+    """
+
+    label: int
+    period: int | None
+    type: MotionType | None
+    points: np.ndarray
+    fraction: float
+    u_max: float
+    u_min: float
+
+
+@dataclass(frozen=True)
+class BasinsOfAttraction:
+    """Which attractor each initial state (u0, u') on the section reaches.
+
+    Attributes
+    ----------
+    model : GearPair
+    u0, v0 : ndarray
+        Grid axes (initial u and u' at Ωt ≡ ``phase``).
+    labels : ndarray of int, shape (len(u0), len(v0))
+        Attractor label per initial state (``-1``: the integration failed).
+    attractors : tuple of Attractor
+    period, types : per grid point, as in `BifurcationDiagram` (types as strings, "" if none)
+    phase : float
+    transient, periods : int
+    rtol, atol, tol : float
+    """
+
+    model: GearPair
+    u0: np.ndarray
+    v0: np.ndarray
+    labels: np.ndarray
+    attractors: tuple
+    period: np.ndarray
+    types: np.ndarray
+    phase: float
+    transient: int
+    periods: int
+    rtol: float
+    atol: float
+    tol: float
+
+
+@dataclass(frozen=True)
+class ParameterMap:
+    """Period, motion type and largest Lyapunov exponent over a grid of two parameters.
+
+    Attributes
+    ----------
+    model : GearPair
+        The model the grid's parameters are applied to.
+    parameters : tuple of str
+        Names of the two axes.
+    values : tuple of ndarray
+        The axes' values.
+    period : ndarray of int, shape (n1, n2)
+        0 where not periodic to ``tol``.
+    types : ndarray of str
+        "I".."IV", "" where not periodic.
+    u_max, u_min : ndarray
+    lyapunov : ndarray or None
+        λ1 per grid point, if computed.
+    lyapunov_error : ndarray or None
+    status : ndarray of int
+        Kernel status code per point (0: success).
+    u0, v0, phase : float
+        Initial state of every point (on the section).
+    transient, periods : int
+    rtol, atol, tol : float
+    """
+
+    model: GearPair
+    parameters: tuple
+    values: tuple
+    period: np.ndarray
+    types: np.ndarray
+    u_max: np.ndarray
+    u_min: np.ndarray
+    lyapunov: np.ndarray | None
+    lyapunov_error: np.ndarray | None
+    status: np.ndarray
+    u0: float
+    v0: float
+    phase: float
+    transient: int
+    periods: int
+    rtol: float
+    atol: float
+    tol: float

@@ -17,7 +17,7 @@ import warnings
 from .options import Parser, UsageError
 
 # The command modules, in the order `gearpair --help` lists them.
-COMMAND_MODULES = ("simulate", "periodic", "presets")
+COMMAND_MODULES = ("simulate", "periodic", "dynamics", "presets")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -32,6 +32,11 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _one_line_warning(message, category, filename, lineno, file=None, line=None):
+    """Warnings (e.g. a parameter outside a method's assumptions) as one line on stderr."""
+    print(f"gearpair: warning: {' '.join(str(message).split())}", file=sys.stderr)
+
+
 def main(argv=None) -> int:
     parser = build_parser()
     try:
@@ -42,6 +47,7 @@ def main(argv=None) -> int:
         with warnings.catch_warnings():
             # Overflow warnings of a diverging solve would add lines; its message says it all.
             warnings.simplefilter("ignore", RuntimeWarning)
+            warnings.showwarning = _one_line_warning
             return args.run(args)
     except (UsageError, ValueError, OSError) as exc:
         message = " ".join(str(exc).split())

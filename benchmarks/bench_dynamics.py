@@ -1,0 +1,188 @@
+"""Global dynamics at scale: the Fig. 10 orbit diagram against scipy, and the 1 -> 2 worker speed-up.
+
+1. The paper's Fig. 10 sweep (ε = 0.03, μ = 0.1, f0 = 0, f1 = 2.5, θ = 0), Ω from 0.227 down
+   to 0.219 in steps of 1e-4 (81 values), 600 transient + 128 sampled periods per value,
+   following the attractor. Sequential by nature. The peer is scipy ``solve_ivp`` (DOP853)
+   restarted at every crossing of u = ±1 (tests/scipy_reference.py) at the same rtol/atol:
+   it is run, from gearpair's own state at each sampled value, over ``--scipy-periods``
+   periods at every ``--scipy-every``-th value, and its time for the whole sweep is
+   extrapolated from its measured time per period at the nearest sampled value.
+2. Independent points, 1 worker against 2: a 100 x 100 basin grid (Fig. 5, Ω = 0.61, three
+   coexisting period-1 motions) and a parameter map (Fig. 10 case, Ω × f0, with λ1).
+
+Everything is measured in this process, warm (the numba cache loaded before timing). The
+machine's other load is printed, and the cores each run obtained (its CPU time over its
+wall time): the 2-worker speed-up cannot exceed the cores the machine leaves free.
+
+Run:  python benchmarks/bench_dynamics.py [--quick] [--skip-scipy] [--skip-grids]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from gearpair import preset  # noqa: E402
+from gearpair.dynamics import basins_of_attraction, bifurcation_diagram, cascade, parameter_map  # noqa: E402
+from gearpair.execution import SerialExecutor, ThreadExecutor  # noqa: E402
+from tests.scipy_reference import solve_reference_model  # noqa: E402
+
+RTOL = 1e-10
+ATOL = 1e-12
+
+
+def load() -> str:
+    one, five, _ = os.getloadavg()
+    return f"load average {one:.2f} (1 min), {five:.2f} (5 min) on {os.cpu_count()} cores"
+
+
+def ceiling() -> float:
+    """Speed-up of a trivial GIL-free numba loop on 2 threads now: what the machine leaves free."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from numba import njit
+
+    @njit(nogil=True)
+    def busy(n):
+        s = 0.0
+        for i in range(n):
+            s += np.sin(i * 1e-3)
+        return s
+
+    busy(10)
+    n = 20_000_000
+    t = time.perf_counter()
+    busy(n)
+    busy(n)
+    one = time.perf_counter() - t
+    with ThreadPoolExecutor(2) as pool:
+        t = time.perf_counter()
+        list(pool.map(busy, [n, n]))
+        two = time.perf_counter() - t
+    return one / two
+
+
+def sweep(args) -> None:
+    model = preset("fig10")
+    values = np.linspace(0.227, 0.219, 81)
+    transient, periods = (600, 128) if not args.quick else (200, 64)
+    bifurcation_diagram(model, "omega", values[:2], transient=5, periods=4)  # warm: numba cache load
+    t = time.perf_counter()
+    branch = dict(u0=0.75, v0=0.32)  # near the paper's branch (tests/test_dynamics.py says why)
+    d = bifurcation_diagram(model, "omega", values, transient=transient, periods=periods, rtol=RTOL, atol=ATOL,
+                            **branch)
+    ours = time.perf_counter() - t
+    t = time.perf_counter()
+    dl = bifurcation_diagram(model, "omega", values, transient=transient, periods=periods, rtol=RTOL, atol=ATOL,
+                             lyapunov=True, **branch)
+    ours_lyap = time.perf_counter() - t
+    per_value = transient + periods
+    print(f"Fig. 10 sweep: {len(values)} values x ({transient} + {periods}) periods = {len(values) * per_value} "
+          f"periods, rtol = {RTOL:g}, atol = {ATOL:g}")
+    print(f"  gearpair                      {ours:8.2f} s   ({len(values) * per_value / ours:,.0f} periods/s)")
+    print(f"  gearpair with both exponents  {ours_lyap:8.2f} s")
+    for c in cascade(d):
+        a, b = c["between"]
+        print(f"    period {c['from'] or 'none'} -> {c['to'] or 'none'} between Ω = {a:.4f} and {b:.4f}")
+    lam = dl.lyapunov[:, 0]
+    print(f"    λ1: max on periodic values {lam[dl.period > 0].max():+.5f}, min on chaotic values "
+          f"{lam[dl.period == 0].min():+.5f}; |λ1 + λ2 + 2ζ| max {np.abs(dl.lyapunov.sum(1) + 2 * model.zeta).max():.1e}")
+    if args.skip_scipy:
+        return
+    sampled = list(range(0, len(values), args.scipy_every))
+    per_period = {}
+    worst = 0.0
+    for i in sampled:
+        m = model.replace(omega=float(values[i]))
+        start = d.final_states[i - 1] if i > 0 else np.array([d.u0, d.v0])
+        n = args.scipy_periods
+        t = time.perf_counter()
+        ref = solve_reference_model(m, float(start[0]), float(start[1]), n * m.period, rtol=RTOL, atol=ATOL)
+        per_period[i] = (time.perf_counter() - t) / n
+        # From a periodic attractor's neighbour the two integrations can be compared (a start
+        # in a chaotic transient separates them from rounding level on).
+        if i > 0 and d.period[i] > 0 and d.period[i - 1] > 0:
+            from gearpair.dynamics import StroboscopicMap
+
+            mine = StroboscopicMap(m, rtol=RTOL, atol=ATOL)(float(start[0]), float(start[1]), n)
+            worst = max(worst, float(np.max(np.abs(mine - [ref.u, ref.v]))))
+    nearest = np.array([min(sampled, key=lambda s: abs(s - i)) for i in range(len(values))])
+    scipy_total = float(sum(per_period[s] * per_value for s in nearest))
+    print(f"  scipy solve_ivp (extrapolated from {len(sampled)} values x {args.scipy_periods} periods) "
+          f"{scipy_total:8.1f} s   ratio {scipy_total / ours:,.0f}x")
+    print("    scipy periods/s at the sampled values: "
+          + ", ".join(f"Ω={values[i]:.4f}: {1 / per_period[i]:.0f}" for i in sampled))
+    print(f"    |Δy| after {args.scipy_periods} periods on the periodic values: {worst:.1e}")
+
+
+def grids(args) -> None:
+    n = 100 if not args.quick else 30
+    print(f"\nindependent points, 1 worker vs 2 ({load()})")
+    model5 = preset("fig5")
+    kw = dict(transient=200, periods=32, progress=False, chunk_size=500)
+    basins_of_attraction(model5, points=(4, 4), executor=SerialExecutor(), **kw)  # warm
+    times = {}
+    cores = {}
+    results = {}
+    print(f"  2-thread ceiling of a trivial GIL-free loop right now: {ceiling():.2f}x")
+    for workers in (1, 2):
+        ex = SerialExecutor() if workers == 1 else ThreadExecutor(2)
+        t, c = time.perf_counter(), time.process_time()
+        results[workers] = basins_of_attraction(model5, points=(n, n), executor=ex, **kw)
+        times[workers] = time.perf_counter() - t
+        cores[workers] = (time.process_time() - c) / times[workers]
+        ex.close()
+    same = np.array_equal(results[1].labels, results[2].labels)
+    b = results[1]
+    print(f"  basins {n} x {n}, Fig. 5 Ω = 0.61 ({kw['transient']} + {kw['periods']} periods): "
+          f"1 worker {times[1]:.1f} s, 2 workers {times[2]:.1f} s, speed-up {times[1] / times[2]:.2f}x, "
+          f"identical: {same}")
+    print(f"    cores obtained (CPU time / wall time): {cores[1]:.2f} and {cores[2]:.2f}; speed-up per core "
+          f"obtained {times[1] / times[2] / (cores[2] / cores[1]):.2f}")
+    print("    " + "; ".join(f"n = {a.period} type {a.type.value if a.type else '-'}: {100 * a.fraction:.1f} %"
+                             for a in b.attractors))
+    model10 = preset("fig10")
+    nx, ny = (40, 25) if not args.quick else (12, 8)
+    xs, ys = np.linspace(0.219, 0.227, nx), np.linspace(0.0, 0.1, ny)
+    kw = dict(transient=300, periods=64, progress=False, chunk_size=100)
+    print(f"  2-thread ceiling of a trivial GIL-free loop right now: {ceiling():.2f}x")
+    for workers in (1, 2):
+        ex = SerialExecutor() if workers == 1 else ThreadExecutor(2)
+        t, c = time.perf_counter(), time.process_time()
+        results[workers] = parameter_map(model10, ("omega", xs), ("f0", ys), executor=ex, **kw)
+        times[workers] = time.perf_counter() - t
+        cores[workers] = (time.process_time() - c) / times[workers]
+        ex.close()
+    same = np.array_equal(results[1].lyapunov, results[2].lyapunov, equal_nan=True)
+    print(f"  map Ω x f0 {nx} x {ny}, Fig. 10 case, with λ1 ({kw['transient']} + {kw['periods']} periods): "
+          f"1 worker {times[1]:.1f} s, 2 workers {times[2]:.1f} s, speed-up {times[1] / times[2]:.2f}x, "
+          f"identical: {same}")
+    print(f"    cores obtained (CPU time / wall time): {cores[1]:.2f} and {cores[2]:.2f}; speed-up per core "
+          f"obtained {times[1] / times[2] / (cores[2] / cores[1]):.2f}")
+    print(f"  2-thread ceiling of a trivial GIL-free loop right now: {ceiling():.2f}x ({load()})")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="smaller sweep and grids")
+    parser.add_argument("--skip-scipy", action="store_true")
+    parser.add_argument("--skip-grids", action="store_true")
+    parser.add_argument("--scipy-every", type=int, default=10, help="scipy at every k-th value (default 10)")
+    parser.add_argument("--scipy-periods", type=int, default=30, help="periods per scipy run (default 30)")
+    args = parser.parse_args()
+    print(load())
+    sweep(args)
+    if not args.skip_grids:
+        grids(args)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,297 @@
+"""``gearpair bifurcation``, ``lyapunov``, ``basins`` and ``map``: global dynamics.
+
+Only argparse is used at import; the numba kernels load inside ``run``.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from .options import PAPER_FLAGS, UsageError, add_model_options, model_from_args
+
+PARAMETERS = ("omega", "zeta", "f0", "eps", "mu", "f1", "theta")
+
+
+def _add_window_options(parser, transient: int, periods: int, u0: bool = True, classify: bool = True) -> None:
+    group = parser.add_argument_group("integration")
+    if u0:
+        group.add_argument("--u0", type=float, default=0.0, help="u on the section at the start (default 0)")
+        group.add_argument("--v0", type=float, default=0.0, help="u' on the section at the start (default 0)")
+    group.add_argument("--transient", type=int, default=transient,
+                       help=f"forcing periods discarded at each point (default {transient})")
+    group.add_argument("--periods", type=int, default=periods,
+                       help=f"forcing periods sampled at each point (default {periods})")
+    group.add_argument("--phase", type=float, default=0.0, help="Poincaré phase Ωt mod 2π in rad (default 0)")
+    group.add_argument("--rtol", type=float, default=1e-10, help="relative tolerance (default 1e-10)")
+    group.add_argument("--atol", type=float, default=1e-12, help="absolute tolerance (default 1e-12)")
+    if classify:
+        group.add_argument("--tol", type=float, default=1e-6,
+                           help="relative tolerance for calling the Poincaré sequence periodic (default 1e-6)")
+        group.add_argument("--max-period", type=int, default=32, help="largest period n looked for (default 32)")
+
+
+def _add_sweep_options(parser, name: str = "--param", default_points: int = 81) -> None:
+    group = parser.add_argument_group("sweep")
+    group.add_argument("--param", choices=PARAMETERS, default="omega", metavar="NAME",
+                       help=f"parameter to sweep: {', '.join(PARAMETERS)} (default omega)")
+    group.add_argument("--range", nargs=2, type=float, metavar=("START", "STOP"), required=True,
+                       help="first and last value (START > STOP sweeps down)")
+    group.add_argument("--points", type=int, default=default_points, help=f"number of values (default {default_points})")
+
+
+def _add_output_options(parser, suffixes: str) -> None:
+    group = parser.add_argument_group("output")
+    group.add_argument("--json", action="store_true", help="print a JSON summary on stdout")
+    group.add_argument("--out", metavar="FILE", help=f"data: {suffixes}")
+    group.add_argument("--plot", metavar="FILE", help="figure: .png, .pdf or .svg")
+
+
+def _add_execution_options(parser) -> None:
+    group = parser.add_argument_group("execution")
+    group.add_argument("--workers", type=int, default=None,
+                       help="threads on this machine (default: all cores); with --scheduler, tasks in flight")
+    group.add_argument("--scheduler", metavar="ADDRESS",
+                       help="run the chunks on this Dask distributed scheduler (e.g. tcp://host:8786)")
+    group.add_argument("--chunk-size", type=int, default=None, help="grid points per chunk of the store")
+    group.add_argument("--resume", action="store_true",
+                       help="continue the sweep stored in --out (a .zarr store), skipping finished chunks")
+    group.add_argument("--no-progress", action="store_true", help="no progress bar even on a terminal")
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "bifurcation", help="orbit diagram: sweep a parameter following the attractor",
+        description="Sweep one parameter up or down; each value starts from the final state of the previous "
+        "one, discards --transient periods and samples --periods Poincaré points.")
+    add_model_options(p)
+    _add_sweep_options(p)
+    _add_window_options(p, 600, 128)
+    p.add_argument("--first-transient", type=int, help="transient of the first value only (default --transient)")
+    p.add_argument("--lyapunov", action="store_true", help="also both Lyapunov exponents at each value")
+    p.add_argument("--blocks", type=int, default=8, help="blocks for the Lyapunov convergence estimate (default 8)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar even on a terminal")
+    p.add_argument("--resume", action="store_true",
+                   help="continue the sweep stored in --out (a .zarr store, written value by value)")
+    _add_output_options(p, ".csv, .nc or .zarr (.zarr: written value by value, resumable)")
+    p.set_defaults(run=run_bifurcation)
+
+    p = sub.add_parser(
+        "lyapunov", help="both Lyapunov exponents of one trajectory",
+        description="Integrate the variational equations along the trajectory, re-orthonormalizing at every "
+        "Poincaré section; the exponents' sum must equal -2ζ (for exponents along a sweep: bifurcation --lyapunov).")
+    add_model_options(p)
+    _add_window_options(p, 600, 2000, classify=False)
+    p.add_argument("--blocks", type=int, default=8, help="blocks for the convergence estimate (default 8)")
+    _add_output_options(p, ".csv, .nc or .zarr (running estimates)")
+    p.set_defaults(run=run_lyapunov)
+
+    p = sub.add_parser(
+        "basins", help="basins of attraction on a (u0, u0') grid at a fixed phase",
+        description="Integrate from every initial state of a grid on the section, identify the attractors "
+        "reached (period, motion type, Poincaré points) and report the share of each.")
+    add_model_options(p)
+    g = p.add_argument_group("grid")
+    g.add_argument("--u-range", nargs=2, type=float, metavar=("START", "STOP"), default=(-3.0, 3.0),
+                   help="initial u (default -3 3)")
+    g.add_argument("--v-range", nargs=2, type=float, metavar=("START", "STOP"), default=(-1.5, 1.5),
+                   help="initial u' (default -1.5 1.5)")
+    g.add_argument("--points", nargs=2, type=int, metavar=("NU", "NV"), default=(100, 100),
+                   help="grid points along u and u' (default 100 100)")
+    _add_window_options(p, 400, 32, u0=False)
+    _add_execution_options(p)
+    _add_output_options(p, ".zarr or .nc")
+    p.set_defaults(run=run_basins)
+
+    p = sub.add_parser(
+        "map", help="parameter map: period, motion type and λ1 over a plane of two parameters",
+        description="Integrate from the same initial state at every point of a grid of two parameters.")
+    add_model_options(p)
+    g = p.add_argument_group("grid")
+    for axis, default in (("x", "omega"), ("y", "f0")):
+        g.add_argument(f"--{axis}-param", choices=PARAMETERS, default=default, metavar="NAME",
+                       help=f"parameter along {axis} (default {default})")
+        g.add_argument(f"--{axis}-range", nargs=2, type=float, metavar=("START", "STOP"), required=True,
+                       help="its first and last value")
+        g.add_argument(f"--{axis}-points", type=int, default=50, help="number of values (default 50)")
+    p.add_argument("--no-lyapunov", action="store_true", help="skip the largest Lyapunov exponent")
+    _add_window_options(p, 400, 64)
+    _add_execution_options(p)
+    _add_output_options(p, ".zarr or .nc")
+    p.set_defaults(run=run_map)
+
+
+# --------------------------------------------------------------------------- helpers
+
+
+def _model(args, swept=()):
+    for name in swept:
+        if name in PAPER_FLAGS and getattr(args, name, None) is not None:
+            raise UsageError(f"gearpair: --{name} cannot be combined with sweeping or mapping {name}")
+    model, _ = model_from_args(args)
+    return model
+
+
+def _check_outputs(args, suffixes):
+    from ..dynamics.documents import check_store_path
+    from ..plotting import check_plot_path
+
+    if args.out is not None:
+        check_store_path(args.out, suffixes)
+    if args.plot is not None:
+        check_plot_path(args.plot)
+    if getattr(args, "resume", False) and args.out is None:
+        raise UsageError("gearpair: --resume needs --out STORE.zarr (the store to continue)")
+
+
+def _progress(args, total, label):
+    from ..execution import Progress
+
+    return Progress(total, label, enabled=False if getattr(args, "no_progress", False) else None)
+
+
+def _executor(args):
+    from ..execution import executor
+
+    return executor(workers=args.workers, scheduler=args.scheduler)
+
+
+def _done(lines, args) -> None:
+    lines += [f"wrote {path}" for path in (args.out, args.plot) if path is not None]
+    if not args.json:
+        print("\n".join(lines))
+
+
+# --------------------------------------------------------------------------- commands
+
+
+def run_bifurcation(args) -> int:
+    import json
+
+    from ..dynamics.bifurcation import bifurcation_diagram, cascade, sweep_values
+    from ..dynamics.documents import bifurcation_document, save_diagram
+
+    _check_outputs(args, (".csv", ".nc", ".zarr"))
+    model = _model(args, (args.param,))
+    values = sweep_values(*args.range, args.points, name="--points")
+    zarr_out = args.out is not None and args.out.lower().endswith(".zarr")
+    if args.resume and not zarr_out:
+        raise UsageError(f"gearpair: --resume needs a .zarr store, got --out {args.out}")
+    with _progress(args, len(values), "bifurcation") as bar:
+        diagram = bifurcation_diagram(
+            model, args.param, values, u0=args.u0, v0=args.v0, transient=args.transient, periods=args.periods,
+            first_transient=args.first_transient, phase=args.phase, rtol=args.rtol, atol=args.atol,
+            tol=args.tol, max_period=args.max_period, lyapunov=args.lyapunov, blocks=args.blocks,
+            progress=bar.update, store=args.out if zarr_out else None, resume=args.resume)
+    if args.json:
+        print(json.dumps(bifurcation_document(diagram), indent=1))
+    complete = all(s.ok for s in diagram.status)
+    if args.out is not None and not zarr_out:
+        save_diagram(diagram, args.out)
+    if args.plot is not None:
+        from ..plotting_dynamics import plot_bifurcation
+
+        plot_bifurcation(diagram, args.plot)
+    if not complete:
+        print(f"gearpair: {diagram.message}", file=sys.stderr)
+        return 1
+    lines = [diagram.message]
+    for c in cascade(diagram):
+        a, b = c["between"]
+        lines.append(f"  {args.param} between {a:.10g} and {b:.10g}: period {c['from'] or 'none'} -> "
+                     f"{c['to'] or 'none (not periodic)'}")
+    _done(lines, args)
+    return 0
+
+
+def run_lyapunov(args) -> int:
+    import json
+
+    from ..dynamics.documents import lyapunov_document, save_lyapunov
+    from ..dynamics.lyapunov import lyapunov_exponents
+
+    _check_outputs(args, (".csv", ".nc", ".zarr"))
+    model = _model(args)
+    result = lyapunov_exponents(model, args.u0, args.v0, transient=args.transient, periods=args.periods,
+                                phase=args.phase, blocks=args.blocks, rtol=args.rtol, atol=args.atol)
+    if args.json:
+        print(json.dumps(lyapunov_document(result), indent=1))
+    if not result.status.ok:
+        print(f"gearpair: {result.message}", file=sys.stderr)
+        return 1
+    if args.out is not None:
+        save_lyapunov(result, args.out)
+    if args.plot is not None:
+        from ..plotting_dynamics import plot_lyapunov
+
+        plot_lyapunov(result, args.plot)
+    (l1, l2), (e1, e2) = result.exponents, result.error
+    _done([f"Ω = {model.omega:.6g}: λ1 = {l1:.6g} ± {e1:.1g}, λ2 = {l2:.6g} ± {e2:.1g} per unit time",
+           f"λ1 + λ2 = {result.sum:.10g} (-2ζ = {-2 * model.zeta:.10g})"], args)
+    return 0
+
+
+def run_basins(args) -> int:
+    import json
+
+    from ..dynamics.basins import basins_of_attraction
+    from ..dynamics.documents import basins_document
+
+    _check_outputs(args, (".zarr", ".nc"))
+    model = _model(args)
+    ex = _executor(args)
+    with ex:
+        basins = basins_of_attraction(
+            model, args.u_range, args.v_range, args.points, phase=args.phase, transient=args.transient,
+            periods=args.periods, rtol=args.rtol, atol=args.atol, tol=args.tol, max_period=args.max_period,
+            executor=ex, store=args.out, resume=args.resume, chunk_size=args.chunk_size,
+            progress=not args.no_progress)
+    if args.json:
+        print(json.dumps(basins_document(basins), indent=1))
+    if args.plot is not None:
+        from ..plotting_dynamics import plot_basins
+
+        plot_basins(basins, args.plot)
+    lines = [f"{len(basins.attractors)} attractor(s) on a {len(basins.u0)} x {len(basins.v0)} grid:"]
+    for a in basins.attractors:
+        what = f"period {a.period}, type {a.type.value}" if a.period else "not periodic"
+        lines.append(f"  {a.label}: {what}, u in [{a.u_min:.4g}, {a.u_max:.4g}]: {100 * a.fraction:.2f} %")
+    _done(lines, args)
+    return 0
+
+
+def run_map(args) -> int:
+    import json
+
+    import numpy as np
+
+    from ..dynamics.bifurcation import sweep_values
+    from ..dynamics.documents import map_document
+    from ..dynamics.maps import parameter_map
+
+    _check_outputs(args, (".zarr", ".nc"))
+    if args.x_param == args.y_param:
+        raise UsageError(f"gearpair: --x-param and --y-param must differ, got {args.x_param} twice")
+    model = _model(args, (args.x_param, args.y_param))
+    xs = sweep_values(*args.x_range, args.x_points, name="--x-points")
+    ys = sweep_values(*args.y_range, args.y_points, name="--y-points")
+    ex = _executor(args)
+    with ex:
+        pmap = parameter_map(
+            model, (args.x_param, xs), (args.y_param, ys), u0=args.u0, v0=args.v0, phase=args.phase,
+            transient=args.transient, periods=args.periods, rtol=args.rtol, atol=args.atol, tol=args.tol,
+            max_period=args.max_period, lyapunov=not args.no_lyapunov, executor=ex, store=args.out,
+            resume=args.resume, chunk_size=args.chunk_size, progress=not args.no_progress)
+    if args.json:
+        print(json.dumps(map_document(pmap), indent=1))
+    if args.plot is not None:
+        from ..plotting_dynamics import plot_map
+
+        plot_map(pmap, args.plot)
+    doc = map_document(pmap)
+    lines = [f"{pmap.period.size} points: " + ", ".join(
+        f"{'period ' + k if k != 'not_periodic' else 'not periodic'} {100 * v:.1f} %"
+        for k, v in doc["period_fractions"].items())]
+    if pmap.lyapunov is not None:
+        lines.append(f"λ1 > 0 on {100 * np.mean(pmap.lyapunov > 0):.1f} % of the grid")
+    _done(lines, args)
+    return 0

@@ -1,0 +1,49 @@
+"""Global dynamics of eq. 2: orbit diagrams, Lyapunov exponents, basins, parameter maps.
+
+Everything is built on one stroboscopic (Poincaré) map, :class:`StroboscopicMap`; the work
+made of independent trajectories (basins, maps) runs through :mod:`gearpair.execution`
+(threads on this machine, or a Dask cluster), chunk by chunk into a resumable store::
+
+    from gearpair import preset
+    from gearpair.dynamics import bifurcation_diagram, lyapunov_exponents
+
+    d = bifurcation_diagram(preset("fig10"), "omega", start=0.227, stop=0.219, points=81)
+    lyapunov_exponents(preset("fig10", omega=0.2205)).exponents
+
+Names load on first use.
+"""
+
+from importlib import import_module
+
+_EXPORTS = {
+    "StroboscopicMap": "stroboscopic",
+    "classify_window": "stroboscopic",
+    "vary": "stroboscopic",
+    "bifurcation_diagram": "bifurcation",
+    "bifurcation_diagrams": "bifurcation",
+    "sweep_values": "bifurcation",
+    "cascade": "bifurcation",
+    "lyapunov_exponents": "lyapunov",
+    "basins_of_attraction": "basins",
+    "identify_attractors": "basins",
+    "parameter_map": "maps",
+    "interval_section": "maps",
+    "IntervalSection": "maps",
+    "transient_lifetime": "transients",
+    "run_grid": "grid",
+    "GridJob": "grid",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name):
+    if name in _EXPORTS:
+        value = getattr(import_module(f".{_EXPORTS[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'gearpair.dynamics' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(list(globals()) + __all__)

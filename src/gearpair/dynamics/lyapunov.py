@@ -1,0 +1,98 @@
+"""Lyapunov exponents of eq. 2 from the variational equations along the piecewise trajectory.
+
+The state transition matrix Φ is integrated with the trajectory (the saltation matrix at
+u = ±1 is the identity, since g is continuous, so Φ is exact across crossings) and
+re-orthonormalized by Gram–Schmidt at every Poincaré section: Φ(T) Q_k = Q_{k+1} R_k.
+The exponents are λ_i = Σ_k log R_k[i, i] / (K T), per unit of the normalized time t.
+Liouville's formula gives det Φ(T) = exp(-2ζT) for every period, so λ1 + λ2 = -2ζ exactly:
+an identity the tests check.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..results import LyapunovExponents
+from .stroboscopic import StroboscopicMap, _count, _real
+
+__all__ = ["lyapunov_exponents", "exponents_from_logs"]
+
+
+def exponents_from_logs(logs: np.ndarray, period: float, blocks: int = 8) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Exponents, their convergence estimate and running history from per-period log R_ii.
+
+    Parameters
+    ----------
+    logs : ndarray, shape (K, 2)
+        log R11, log R22 of each sampled period.
+    period : float
+        Forcing period T.
+    blocks : int
+        The window is cut into this many equal blocks (the first K mod blocks periods are
+        left out of the blocks, not of the estimate); the error is the standard deviation
+        of the block estimates over √blocks, the standard error of their mean.
+
+    Returns
+    -------
+    exponents (2,) with λ1 >= λ2, error (2,), history (K, 2) in the same order
+    """
+    logs = np.asarray(logs, dtype=float)
+    K = logs.shape[0]
+    history = np.cumsum(logs, axis=0) / (period * np.arange(1, K + 1))[:, None]
+    exponents = history[-1].copy()
+    if blocks >= 2 and K >= blocks:
+        size = K // blocks
+        cut = logs[K - size * blocks:].reshape(blocks, size, 2).sum(axis=1) / (size * period)
+        error = cut.std(axis=0, ddof=1) / math.sqrt(blocks)
+    else:
+        error = np.full(2, np.inf)
+    order = np.argsort(-exponents, kind="stable")
+    return exponents[order], error[order], history[:, order]
+
+
+def lyapunov_exponents(model, u0: float = 0.0, v0: float = 0.0, *, transient: int = 600,
+                       periods: int = 2000, phase: float = 0.0, blocks: int = 8, rtol: float = 1e-10,
+                       atol: float = 1e-12) -> LyapunovExponents:
+    """Both Lyapunov exponents of the attractor reached from (u0, v0).
+
+    Parameters
+    ----------
+    model : GearPair
+    u0, v0 : float
+        Initial state on the section Ωt ≡ ``phase`` (with phase 0: at t = 0).
+    transient : int
+        Forcing periods integrated first, without the variational equations.
+    periods : int
+        Forcing periods over which the exponents are averaged (>= 2).
+    phase : float
+        Section phase in [0, 2π) where Φ is re-orthonormalized.
+    blocks : int
+        Number of blocks for the convergence estimate (2 <= blocks <= periods).
+    rtol, atol : float
+        Integrator tolerances; the variational components take part in the error control.
+
+    Returns
+    -------
+    LyapunovExponents
+        With ``status`` not successful (and NaN exponents) when the integration stopped.
+    """
+    transient = _count("transient", transient, 0)
+    periods = _count("periods", periods, 2)
+    blocks = _count("blocks", blocks, 2)
+    if blocks > periods:
+        raise ValueError(f"blocks must be <= periods ({periods}), got {blocks}")
+    u0 = _real("u0", u0)
+    v0 = _real("v0", v0)
+    smap = StroboscopicMap(model, phase=phase, rtol=rtol, atol=atol)
+    window = smap.window(u0, v0, transient=transient, periods=periods, variational=True)
+    if window.status.ok:
+        exponents, error, history = exponents_from_logs(window.logs, model.period, blocks)
+    else:
+        exponents = error = np.full(2, np.nan)
+        history = np.full((periods, 2), np.nan)
+    return LyapunovExponents(model=model, exponents=exponents, error=error, history=history, blocks=blocks,
+                             u0=u0, v0=v0, phase=smap.phase, transient=transient, periods=periods,
+                             rtol=smap.rtol, atol=smap.atol, final_state=window.y_end,
+                             poincare=window.points, status=window.status)

@@ -1,0 +1,181 @@
+"""Parameter maps: period, motion type and largest Lyapunov exponent over a plane of two parameters.
+
+Every grid point starts from the same initial state on the section (no following of the
+attractor: the points are independent, so they spread over all cores or a cluster through
+:mod:`gearpair.execution`). Also here: Poincaré sections of one run restricted to time
+intervals, to show intermittency as in the paper's Fig. 11.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..results import ParameterMap, Trajectory
+from .documents import TYPE_NAMES, model_attributes
+from .grid import GridJob, run_grid
+from .stroboscopic import StroboscopicMap, _count, _real, vary
+
+__all__ = ["parameter_map", "IntervalSection", "interval_section"]
+
+
+def parameter_map(model, x, y, *, u0: float = 0.0, v0: float = 0.0, phase: float = 0.0, transient: int = 400,
+                  periods: int = 64, rtol: float = 1e-10, atol: float = 1e-12, tol: float = 1e-6,
+                  max_period: int = 32, lyapunov: bool = True, blocks: int = 8, keep: int = 4, executor=None,
+                  store=None, resume: bool = False, chunk_size: int | None = None, progress: bool = True,
+                  on_chunk=None) -> ParameterMap:
+    """Period, motion type and λ1 over the grid ``x`` × ``y`` of two parameters.
+
+    Parameters
+    ----------
+    model : GearPair
+        The other parameters.
+    x, y : (str, sequence of float)
+        Name and values of each axis (names as in :func:`bifurcation_diagram`).
+    u0, v0 : float
+        Initial state of every point, on the section Ωt ≡ ``phase``.
+    transient, periods : int
+        Window of every point (periods >= 2).
+    lyapunov : bool
+        Integrate the variational equations along the window for both exponents.
+    keep : int
+        Last Poincaré points stored per point.
+    executor, store, resume, chunk_size, progress, on_chunk
+        See :func:`gearpair.dynamics.grid.run_grid`.
+    """
+    from ..execution import executor as make_executor
+
+    (xn, xv), (yn, yv) = x, y
+    if xn == yn:
+        raise ValueError(f"the two parameters must differ, got {xn!r} twice")
+    xv = np.asarray(xv, dtype=float).ravel()
+    yv = np.asarray(yv, dtype=float).ravel()
+    for name, v in ((xn, xv), (yn, yv)):
+        if v.size == 0:
+            raise ValueError(f"the values of {name} must hold at least one point, got none")
+        if not np.all(np.isfinite(v)):
+            raise ValueError(f"the values of {name} must be finite, got {v[~np.isfinite(v)][0]!r}")
+    transient = _count("transient", transient, 0)
+    periods = _count("periods", periods, 2)
+    keep = min(_count("keep", keep, 1), periods)
+    max_period = _count("max_period", max_period, 1)
+    tol = _real("tol", tol, "finite and > 0", lambda x: x > 0.0)
+    y0 = np.array([_real("u0", u0), _real("v0", v0)])
+    smaps = [StroboscopicMap(vary(vary(model, xn, a), yn, b), phase=phase, rtol=rtol, atol=atol)
+             for a in xv for b in yv]
+    H = max(s.harm.shape[1] for s in smaps)
+    HARM = np.zeros((len(smaps), 4, H))
+    for i, s in enumerate(smaps):
+        HARM[i, :, : s.harm.shape[1]] = s.harm
+    first = smaps[0]
+    job = GridJob(
+        dims=((xn, xv), (yn, yv)), Y0=np.tile(y0, (len(smaps), 1)), PAR=np.stack([s.par for s in smaps]),
+        HARM=HARM, transient=transient, periods=periods, phase=first.phase, rtol=first.rtol, atol=first.atol,
+        max_steps=first.max_steps(transient + periods), variational=bool(lyapunov), tol=tol,
+        max_period=max_period, keep=keep, blocks=blocks if lyapunov else 0,
+        attrs=model_attributes(model) | {"job": "parameter map", "u0": y0[0], "v0": y0[1]})
+    ex = executor if executor is not None else make_executor()
+    try:
+        ds = run_grid(job, ex, store=store, resume=resume, chunk_size=chunk_size, progress=progress,
+                      label="map", on_chunk=on_chunk)
+    finally:
+        if executor is None:
+            ex.close()
+    lam = ds["lyapunov"].values[..., 0] if lyapunov else None
+    lam_err = ds["lyapunov_error"].values[..., 0] if lyapunov else None
+    return ParameterMap(
+        model=model, parameters=(xn, yn), values=(xv, yv), period=ds["period"].values.astype(np.int64),
+        types=np.array(TYPE_NAMES, dtype=object)[ds["type"].values.astype(np.int64)],
+        u_max=ds["u_max"].values, u_min=ds["u_min"].values, lyapunov=lam, lyapunov_error=lam_err,
+        status=ds["status"].values.astype(np.int64), u0=float(y0[0]), v0=float(y0[1]), phase=first.phase,
+        transient=transient, periods=periods, rtol=first.rtol, atol=first.atol, tol=tol)
+
+
+@dataclass(frozen=True)
+class IntervalSection:
+    """A Poincaré section of one run with each point marked regular or irregular.
+
+    Attributes
+    ----------
+    trajectory : Trajectory
+    regular : ndarray of bool, shape (periods,)
+        Section point k is regular when it repeats after ``period`` sections to ``tol``
+        (|P_{k+n} - P_k| <= tol, looked at forward, or backward for the last n points).
+    period : int
+        The n of the regular motion looked for (4 for the paper's Fig. 11).
+    intervals : list of (int, int, bool)
+        Runs of consecutive sections: (first, last + 1, regular).
+    """
+
+    trajectory: Trajectory
+    regular: np.ndarray
+    period: int
+    tol: float
+    intervals: list
+
+    def points(self, regular: bool = True) -> np.ndarray:
+        """The section points of the regular (or irregular) intervals."""
+        mask = self.regular if regular else ~self.regular
+        return self.trajectory.poincare[mask]
+
+    def between(self, start: float, stop: float) -> np.ndarray:
+        """The section points with start <= t < stop: a section restricted to a time interval."""
+        t = self.trajectory.poincare_t
+        return self.trajectory.poincare[(t >= start) & (t < stop)]
+
+
+def interval_section(model, u0: float = 0.0, v0: float = 0.0, *, transient: int = 600, periods: int = 2000,
+                     phase: float = 0.0, period: int = 4, tol: float = 1e-2, min_run: int = 8,
+                     samples_per_period: int = 32, rtol: float = 1e-10, atol: float = 1e-12) -> IntervalSection:
+    """Poincaré section and time history of one run, split into regular and irregular intervals.
+
+    Parameters
+    ----------
+    model : GearPair
+    u0, v0 : float
+        State at t = 0.
+    transient, periods, phase, samples_per_period, rtol, atol
+        As in :func:`gearpair.integrate.simulate` (the section at Ωt ≡ ``phase``).
+    period : int
+        n of the regular motion (4 near the paper's crisis at Ω ≈ 0.2213).
+    tol : float
+        A section point is regular when it returns within ``tol`` after n sections.
+    min_run : int
+        Regular runs shorter than this many sections count as irregular (a chaotic
+        orbit passes near the old cycle now and then).
+    """
+    from ..integrate import simulate
+
+    period = _count("period", period, 1)
+    min_run = _count("min_run", min_run, 1)
+    tol = _real("tol", tol, "finite and > 0", lambda x: x > 0.0)
+    tr = simulate(model, u0, v0, transient=transient, periods=periods, phase=phase,
+                  samples_per_period=samples_per_period, rtol=rtol, atol=atol, check=True)
+    P = tr.poincare
+    K = P.shape[0]
+    close = np.zeros(K, dtype=bool)
+    if K > period:
+        step = np.linalg.norm(P[period:] - P[:-period], axis=1) <= tol
+        close[:-period] |= step
+        close[period:] |= step
+    intervals = []
+    k = 0
+    while k < K:
+        j = k
+        while j < K and close[j] == close[k]:
+            j += 1
+        intervals.append([k, j, bool(close[k])])
+        k = j
+    for run in intervals:
+        if run[2] and run[1] - run[0] < min_run:
+            run[2] = False
+            close[run[0]:run[1]] = False
+    merged = []
+    for a, b, r in intervals:
+        if merged and merged[-1][2] == r:
+            merged[-1] = (merged[-1][0], b, r)
+        else:
+            merged.append((a, b, r))
+    return IntervalSection(tr, close, period, tol, merged)
+

@@ -1,0 +1,298 @@
+"""Where work made of independent trajectories runs: serially, on threads, or on a Dask cluster.
+
+One layer serves every such job (basins of attraction, parameter maps, several sweeps at
+once). A job is a grid of independent points cut into chunks of whole rows; each chunk
+is computed by :func:`gearpair.dynamics.grid.compute_chunk` and written, as soon as it is
+done, into a labelled store (xarray on Zarr), followed by its entry in the store's
+``chunk_done`` flags. An interrupted job resumes from its store: chunks flagged done
+are read back, not recomputed. A chunk's result depends only on its points, never on
+how the work was split, so serial, threaded and Dask runs give identical stores.
+
+- :class:`SerialExecutor`: one thread, in this process.
+- :class:`ThreadExecutor`: ``workers`` threads in this process. The compiled kernels
+  release the GIL (``nogil=True``), so the threads run truly in parallel; each one
+  integrates a disjoint block of a chunk's points and writes only its rows.
+- :class:`DaskExecutor`: the chunks become tasks on a Dask ``distributed`` scheduler
+  (``--scheduler ADDRESS``); results come back to this process, which writes the store.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+__all__ = ["Progress", "SerialExecutor", "ThreadExecutor", "DaskExecutor", "executor", "default_workers",
+           "CONNECT_TIMEOUT"]
+
+# An unreachable scheduler is reported after this many seconds.
+CONNECT_TIMEOUT = 3.0
+
+
+def default_workers() -> int:
+    """Cores this process may use."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
+# --------------------------------------------------------------------------- progress
+
+
+def _clock(seconds: float) -> str:
+    if not math.isfinite(seconds):
+        return "--:--"
+    seconds = int(round(seconds))
+    h, rest = divmod(seconds, 3600)
+    m, s = divmod(rest, 60)
+    return f"{h}:{m:02d}:{s:02d}" if h else f"{m:02d}:{s:02d}"
+
+
+class Progress:
+    """A one-line progress bar with rate and time left, on a terminal only.
+
+    Parameters
+    ----------
+    total : int
+        Units of work (points, values).
+    label : str
+    enabled : bool, optional
+        Default: when ``stream`` is a terminal. Silent otherwise (pipes, files, tests).
+    stream : file, optional
+        Default ``sys.stderr``.
+    unit : str
+    """
+
+    def __init__(self, total: int, label: str = "", *, enabled: bool | None = None, stream=None, unit: str = "points"):
+        self.stream = sys.stderr if stream is None else stream
+        if enabled is None:
+            isatty = getattr(self.stream, "isatty", None)
+            enabled = bool(isatty and isatty())
+        self.enabled = enabled
+        self.total = max(0, int(total))
+        self.label = label
+        self.unit = unit
+        self.done = 0
+        self._base = 0
+        self._start = time.perf_counter()
+        self._last = 0.0
+
+    def skip(self, n: int) -> None:
+        """Count ``n`` units already done before this run (a resumed store): no rate for them."""
+        self.done += n
+        self._base += n
+
+    def update(self, n: int = 1) -> None:
+        self.done += n
+        if not self.enabled:
+            return
+        now = time.perf_counter()
+        if now - self._last < 0.1 and self.done < self.total:
+            return
+        self._last = now
+        elapsed = now - self._start
+        rate = (self.done - self._base) / elapsed if elapsed > 0 else 0.0
+        left = (self.total - self.done) / rate if rate > 0 else math.inf
+        frac = self.done / self.total if self.total else 1.0
+        bar = "#" * int(30 * frac)
+        self.stream.write(f"\r{self.label} |{bar:<30s}| {self.done}/{self.total} {self.unit} "
+                          f"{rate:.3g}/s, {_clock(elapsed)} elapsed, {_clock(left)} left ")
+        self.stream.flush()
+
+    def close(self) -> None:
+        if self.enabled:
+            self.stream.write("\n")
+            self.stream.flush()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+
+# --------------------------------------------------------------------------- executors
+
+
+class SerialExecutor:
+    """Everything in the calling thread."""
+
+    workers = 1
+    name = "serial"
+
+    def map_chunks(self, fn, chunks):
+        """Yield ``(index, fn(chunk, 1))`` for each ``(index, chunk)``, in order."""
+        for index, chunk in chunks:
+            yield index, fn(chunk, 1)
+
+    def map(self, fn, items):
+        """``[fn(item) for item in items]``."""
+        return [fn(item) for item in items]
+
+    def close(self) -> None:
+        pass
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+
+class ThreadExecutor(SerialExecutor):
+    """``workers`` threads in this process; each chunk is split among them.
+
+    Parameters
+    ----------
+    workers : int
+        Number of threads (>= 1).
+    """
+
+    name = "threads"
+
+    def __init__(self, workers: int):
+        if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+            raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+        self.workers = workers
+        self._pool = ThreadPoolExecutor(max_workers=workers) if workers > 1 else None
+
+    def map_chunks(self, fn, chunks):
+        """Yield ``(index, fn(chunk, workers, pool))`` in order, two chunks in flight.
+
+        The blocks of both chunks share the one pool of threads, so no thread waits at a
+        chunk's end while its last blocks finish, nor while this thread writes the store.
+        """
+        if self._pool is None:
+            for index, chunk in chunks:
+                yield index, fn(chunk, 1, None)
+            return
+        from collections import deque
+
+        with ThreadPoolExecutor(max_workers=2) as driver:
+            pending = deque()
+            for index, chunk in chunks:
+                pending.append((index, driver.submit(fn, chunk, self.workers, self._pool)))
+                if len(pending) >= 2:
+                    i, fut = pending.popleft()
+                    yield i, fut.result()
+            while pending:
+                i, fut = pending.popleft()
+                yield i, fut.result()
+
+    def map(self, fn, items):
+        if self._pool is None:
+            return [fn(item) for item in items]
+        return list(self._pool.map(fn, items))
+
+    def run_blocks(self, fn, n_blocks: int) -> None:
+        """Call ``fn(b)`` for b in range(n_blocks) on the threads; errors propagate."""
+        if self._pool is None:
+            for b in range(n_blocks):
+                fn(b)
+            return
+        for _ in self._pool.map(fn, range(n_blocks)):
+            pass
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+
+
+class DaskExecutor(SerialExecutor):
+    """Chunks as tasks on a Dask ``distributed`` cluster.
+
+    Parameters
+    ----------
+    address : str or distributed.Client or distributed.LocalCluster
+        Scheduler address (``tcp://host:8786``), or a client or cluster made by the caller
+        (which then stays the caller's to close).
+    timeout : float
+        Seconds to wait for the scheduler before giving up.
+    in_flight : int, optional
+        Tasks submitted ahead of the results written (default: twice the cluster's threads).
+
+    Raises
+    ------
+    ValueError
+        If ``distributed`` is missing, or the scheduler does not answer within ``timeout``.
+    """
+
+    name = "dask"
+
+    def __init__(self, address, *, timeout: float = CONNECT_TIMEOUT, in_flight: int | None = None):
+        try:
+            from distributed import Client
+        except ImportError as exc:  # pragma: no cover - depends on the installation
+            raise ValueError("--scheduler needs the 'distributed' package: pip install 'gearpair[dask]'") from exc
+        self._own = False
+        if isinstance(address, Client):
+            self.client = address
+        elif isinstance(address, str):
+            if not address.strip():
+                raise ValueError("--scheduler must be an address like tcp://host:8786, got ''")
+            try:
+                self.client = Client(address, timeout=f"{timeout}s", set_as_default=False)
+            except (OSError, TimeoutError) as exc:
+                raise ValueError(f"--scheduler: no Dask scheduler answered at {address!r} within "
+                                 f"{timeout:g} s ({type(exc).__name__})") from None
+            self._own = True
+        else:  # a cluster object (LocalCluster, ...)
+            self.client = Client(address, set_as_default=False)
+            self._own = True
+        threads = sum(self.client.nthreads().values()) or 1
+        self.workers = threads
+        self.in_flight = in_flight or 2 * threads
+
+    def map_chunks(self, fn, chunks):
+        """Yield ``(index, result)`` as tasks finish; at most ``in_flight`` outstanding."""
+        from distributed import as_completed
+
+        pending = iter(chunks)
+        futures = {}
+
+        def submit():
+            try:
+                index, chunk = next(pending)
+            except StopIteration:
+                return None
+            fut = self.client.submit(fn, chunk, 1, pure=False)
+            futures[fut] = index
+            return fut
+
+        first = [f for f in (submit() for _ in range(self.in_flight)) if f is not None]
+        if not first:
+            return
+        queue = as_completed(first, loop=self.client.loop)
+        for fut in queue:
+            index = futures.pop(fut)
+            result = fut.result()
+            new = submit()
+            if new is not None:
+                queue.add(new)
+            yield index, result
+
+    def map(self, fn, items):
+        return self.client.gather(self.client.map(fn, list(items), pure=False))
+
+    def close(self) -> None:
+        if self._own:
+            self.client.close()
+
+
+def executor(workers: int | None = None, scheduler=None):
+    """The executor for ``--workers N`` / ``--scheduler ADDRESS``.
+
+    No scheduler: threads on this machine (all cores by default; ``workers=1`` is serial).
+    With a scheduler: a :class:`DaskExecutor` (``workers``, if given, bounds tasks in flight).
+    """
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise ValueError(f"--workers must be an integer >= 1, got {workers!r}")
+    if scheduler is not None:
+        return DaskExecutor(scheduler, in_flight=workers)
+    n = default_workers() if workers is None else workers
+    return SerialExecutor() if n == 1 else ThreadExecutor(n)
