@@ -42,6 +42,8 @@ def register(sub) -> None:
     group.add_argument("--range", nargs=2, type=float, metavar=("START", "STOP"), dest="param_range",
                        help="range of --param")
     group.add_argument("--method", choices=METHODS, default="exact", help="exact (default) or an approximate method")
+    group.add_argument("--alpha", type=float, help="cubic coefficient α of the Mathieu–Duffing model eq. 26 "
+                       "(--method duffing; the paper gives no value)")
     group.add_argument("--sweep-points", type=int, default=24, help="direct-integration seeds per sweep (default 24)")
     group.add_argument("--max-period", type=int, default=4, help="largest period followed (default 4)")
     group.add_argument("--quantity", choices=("amplitude", "u_max", "u_min"), default="amplitude",
@@ -118,7 +120,7 @@ def run_response(args) -> int:
             from ..periodic import analytic
         except ImportError as exc:
             raise UsageError(f"gearpair: --method {args.method} is not available in this version") from exc
-        diagram = analytic.response(model, args.method, start, stop)
+        diagram = analytic.response(model, args.method, start, stop, alpha=args.alpha)
     if diagram.message.startswith("interrupted"):
         print(f"gearpair: {diagram.message}", file=sys.stderr)
         status = 130
