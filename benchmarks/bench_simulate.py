@@ -55,7 +55,8 @@ def cold_compile_seconds() -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--periods", type=int, default=2000, help="periods per gearpair run")
-    parser.add_argument("--scipy-periods", type=int, default=30, help="periods per scipy run (best of 3)")
+    parser.add_argument("--scipy-periods", type=int, default=30, help="periods per scipy run")
+    parser.add_argument("--rounds", type=int, default=5, help="alternating rounds of both codes (default 5)")
     parser.add_argument("--no-cold", action="store_true", help="skip the cold-compile measurement")
     args = parser.parse_args()
 
@@ -66,7 +67,8 @@ def main() -> None:
     if not args.no_cold:
         print(f"gearpair cold compile (empty numba cache, fresh process):       {cold_compile_seconds():.2f} s")
     print(f"rtol = {RTOL:g}, atol = {ATOL:g}, DOP853 in both\n")
-    print(f"{'case':46s} {'gearpair per s':>15s} {'(long run)':>11s} {'scipy per s':>12s} {'ratio':>7s} {'|Δy|':>9s}")
+    print(f"{'case':46s} {'gearpair per s':>15s} {'(long run)':>11s} {'scipy per s':>12s} {'ratio':>7s} "
+          f"{'(long)':>7s} {'|Δy|':>9s}")
     for label, (name, omega) in CASES.items():
         model = preset(name, omega=omega)
 
@@ -74,16 +76,22 @@ def main() -> None:
             return simulate(model, 0.0, 0.0, transient=n - 1, periods=1, samples_per_period=0, rtol=RTOL, atol=ATOL)
 
         m = args.scipy_periods
-        # The same span from rest for both: the ratio compares equal work.
-        dt_same, same = best_of(lambda: ours(m), 20)
-        dt_long, _ = best_of(lambda: ours(args.periods), 3)
-        dt_ref, ref = best_of(lambda: solve_reference_model(model, 0.0, 0.0, m * model.period,
-                                                            rtol=RTOL, atol=ATOL), 3)
+        # The same span from rest for both, measured in turns (this machine's speed drifts by
+        # up to 1.5x over seconds): the ratio of the best times compares equal work.
+        dt_same = dt_ref = dt_long = float("inf")
+        for _ in range(args.rounds):
+            t, same = best_of(lambda: ours(m), 10)
+            dt_same = min(dt_same, t)
+            t, ref = best_of(lambda: solve_reference_model(model, 0.0, 0.0, m * model.period,
+                                                           rtol=RTOL, atol=ATOL), 1)
+            dt_ref = min(dt_ref, t)
+            dt_long = min(dt_long, best_of(lambda: ours(args.periods), 1)[0])
         diff = max(abs(same.y_end[0] - ref.u), abs(same.y_end[1] - ref.v))
         print(f"{label:46s} {m / dt_same:15.0f} {args.periods / dt_long:11.0f} {m / dt_ref:12.1f} "
-              f"{dt_ref / dt_same:6.0f}x {diff:9.1e}")
-    print(f"\nratio: scipy time / gearpair time over the same {args.scipy_periods} periods from rest. "
-          f"long run: gearpair over {args.periods} periods.\n|Δy|: difference of the two final states; "
+              f"{dt_ref / dt_same:6.0f}x {(args.periods / dt_long) / (m / dt_ref):6.0f}x {diff:9.1e}")
+    print(f"\nratio: scipy time / gearpair time over the same {args.scipy_periods} periods from rest "
+          f"(includes gearpair's ~50 us per call). long: gearpair's rate over {args.periods} periods / scipy's "
+          f"rate.\n|Δy|: difference of the two final states; "
           "the Fig. 10 motion is chaotic, so it grows from rounding level whatever the accuracy.")
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -22,8 +23,10 @@ def _tolerance(name: str, value) -> float:
     return real(name, value, "finite and > 0", lambda x: x > 0.0)
 
 
+@functools.lru_cache(maxsize=1024)
 def _kernel_inputs(model: GearPair) -> tuple[np.ndarray, np.ndarray]:
-    """The packed (par, harm) arrays the kernels take."""
+    """The packed (par, harm) arrays the kernels take (cached: sweeps and Newton iterations
+    ask for the same model many times; the kernels never write to them)."""
     par = np.array([model.zeta, model.omega, model.f0])
     harm = np.ascontiguousarray(np.vstack(model.harmonics()))
     return par, harm

@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 from ._jit import jit, refresh_stale_cache
-from .rhs import cos_sin_small, harmonic_sums, rhs, rhs_given, stiffness_and_force
+from .rhs import cos_sin_small, harmonic_sums, rhs, rhs_given, stiffness_and_force, taylor_terms
 from .tableau import (
     A,
     B,
@@ -98,6 +98,11 @@ def _step_uv(t, y, f_old, h, region, par, harm, K, y_new, f_new, rtol, atol):
     v0 = y[1]
     c0 = math.cos(par[1] * t)
     s0 = math.sin(par[1] * t)
+    omega_h = par[1] * h
+    small = abs(omega_h) <= 1.0  # then every stage angle ΩC[s]h is within the series' range
+    terms = taylor_terms(abs(omega_h))
+    w = 1.0
+    f = 0.0
     for s in range(1, N_STAGES + 1):
         du = 0.0
         dv = 0.0
@@ -106,7 +111,12 @@ def _step_uv(t, y, f_old, h, region, par, harm, K, y_new, f_new, rtol, atol):
             dv += A[s, j] * K[j, 1]
         u = u0 + h * du
         v = v0 + h * dv
-        w, f = _stage_forcing(t, h, s, c0, s0, par, harm)
+        if C[s] != C[s - 1] or s == 1:  # stages 11 and 12 share t + h
+            if small:
+                cx, sx = cos_sin_small(C[s] * omega_h, terms)
+                w, f = harmonic_sums(c0 * cx - s0 * sx, s0 * cx + c0 * sx, par, harm)
+            else:
+                w, f = stiffness_and_force(t + C[s] * h, par, harm)
         K[s, 0] = v
         K[s, 1] = f - two_zeta * v - k * w * (u - region)
     # Row N_STAGES of A is B and C[N_STAGES] = 1: the last stage is f(t + h, y_new).
@@ -241,6 +251,18 @@ def _dense_root(F, y, i, target, lo, hi, f_lo, f_hi):
 
 
 @jit
+def _boundary_gap(region, u_a, u_b):
+    """Distance from the u-interval [u_a, u_b] to the boundary (or boundaries) of ``region``."""
+    lo = min(u_a, u_b)
+    hi = max(u_a, u_b)
+    if region == 1:
+        return lo - 1.0
+    if region == -1:
+        return -1.0 - hi
+    return min(1.0 - hi, lo + 1.0)
+
+
+@jit
 def _exit_target(region, u):
     """The boundary that u has crossed, leaving ``region``, or 0.0 if u is still inside."""
     if region == 1:
@@ -365,7 +387,15 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
             # then v is scanned on the continuous extension at _SCAN points.
             have_dense = False
             n_ext = 0
-            if ((y[1] > 0.0) != (y_new[1] > 0.0)) or ((f_old[1] > 0.0) != (f_new[1] > 0.0)):
+            v_turns = (y[1] > 0.0) != (y_new[1] > 0.0)
+            # v may also vanish twice inside the step if u'' changes sign; that matters only
+            # if u can reach the region's boundary within the step, so the scan is skipped
+            # when the boundary is farther than a generous bound on u's excursion.
+            a_turns = (f_old[1] > 0.0) != (f_new[1] > 0.0)
+            if a_turns and not v_turns:
+                reach = h_try * (abs(y[1]) + abs(y_new[1])) + h_try * h_try * (abs(f_old[1]) + abs(f_new[1]))
+                a_turns = _boundary_gap(region, y[0], y_new[0]) < reach
+            if v_turns or a_turns:
                 _dense(t0 + e, y, y_new, f_old, f_new, h_try, region, par, harm, K, ytmp, F)
                 stats[RHS_EVALS] += N_STAGES_DENSE - N_STAGES - 1
                 stats[DENSE] += 1

@@ -64,12 +64,25 @@ _SIN_TAYLOR = tuple((-1.0) ** k / math.factorial(2 * k + 1) for k in range(10))
 
 
 @jit
-def cos_sin_small(x):
-    """cos x and sin x for |x| <= 1 by their Taylor series: ~5x cheaper than libm's pair."""
+def taylor_terms(x_max):
+    """Taylor terms that make cos_sin_small exact to rounding for |x| <= x_max (<= 1)."""
+    if x_max <= 0.3:
+        return 7  # first omitted term 0.3^14/14! = 5e-19
+    if x_max <= 0.6:
+        return 8  # 0.6^16/16! = 1.3e-17 relative to cos ~ 0.8: below half an ulp
+    return 10  # 1/20! = 4e-19
+
+
+@jit
+def cos_sin_small(x, terms=10):
+    """cos x and sin x for |x| <= 1 by their Taylor series: ~5x cheaper than libm's pair.
+
+    ``terms`` (from :func:`taylor_terms`) sets how many terms of each series are summed.
+    """
     x2 = x * x
-    c = _COS_TAYLOR[9]
-    s = _SIN_TAYLOR[9]
-    for k in range(8, -1, -1):
+    c = _COS_TAYLOR[terms - 1]
+    s = _SIN_TAYLOR[terms - 1]
+    for k in range(terms - 2, -1, -1):
         c = c * x2 + _COS_TAYLOR[k]
         s = s * x2 + _SIN_TAYLOR[k]
     return c, s * x
