@@ -1,4 +1,10 @@
-"""Scalar parameters a branch can be continued in, by the paper's names."""
+"""Scalar parameters a branch can be continued in, by the paper's names.
+
+The paper-form parameters vary one at a time with the others of eq. 4 held: varying eps
+keeps mu and f1, so zeta = eps·mu and the forcing amplitude eps·f1 change with it (the
+paper's Fig. 6 instead holds zeta and eps·f1; for that, build the models with
+GearPair.paper(eps, ..., zeta=..., f1=F/eps) at each eps).
+"""
 
 from __future__ import annotations
 
