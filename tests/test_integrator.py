@@ -235,3 +235,25 @@ def test_sample_at_the_final_time_and_the_time_reached_by_a_failed_run():
     k, rest = divmod(failed.t_end, T)
     again = simulate(model, transient=int(k), periods=1, t_eval=[failed.t_end], rtol=1e-10, atol=1e-12)
     assert np.allclose([again.u[0], again.v[0]], failed.y_end, atol=1e-6)
+
+
+def test_window_converging_onto_period_one_is_not_called_period_two():
+    # Fig. 10 case just above the period doubling of the paper's period-1 motion (Ω = 0.225569
+    # by continuation): its flip multiplier is near -1, so a start slightly off the orbit
+    # alternates across it and decays only slowly. |P_{k+2} - P_k| is then below tol while
+    # |P_{k+1} - P_k| is still shrinking: that is an unsettled period-1 window, not period 2.
+    from gearpair.periodic.shooting import find_orbit
+
+    model = preset("fig10", omega=0.2258)
+    orbit = find_orbit(model, 0.7334, 0.3224)
+    assert orbit.converged and orbit.stable and -1.0 < orbit.multipliers[0].real < -0.9
+    vals, vecs = np.linalg.eig(orbit.monodromy)
+    flip = np.real(vecs[:, np.argmin(vals.real)])
+    start = np.array([orbit.u0, orbit.v0]) + 1e-6 * flip
+    s = steady_state(simulate(model, *start, transient=0, periods=64, samples_per_period=0,
+                              rtol=1e-12, atol=1e-12))
+    assert s.period is None and s.best_period == 1
+    # The same orbit, settled, is period 1.
+    s1 = steady_state(simulate(model, orbit.u0, orbit.v0, transient=0, periods=64, samples_per_period=0,
+                               rtol=1e-12, atol=1e-12))
+    assert s1.period == 1

@@ -6,7 +6,7 @@ import numpy as np
 
 from .results import MotionType, SteadyState, Trajectory
 
-__all__ = ["steady_state", "motion_type"]
+__all__ = ["steady_state", "motion_type", "classify_poincare"]
 
 
 def motion_type(u_min: float, u_max: float) -> MotionType:
@@ -27,6 +27,42 @@ def motion_type(u_min: float, u_max: float) -> MotionType:
     return MotionType.IV
 
 
+# A window still converging onto a lower period shrinks by at least this factor from its first
+# quarter to its last; a settled n-periodic orbit keeps |P_{k+d} - P_k| constant to rounding.
+_SHRINKING = 0.95
+
+
+def classify_poincare(P: np.ndarray, *, tol: float = 1e-6, max_period: int = 32):
+    """Period of a Poincaré sequence: (period or None, best candidate n, its deviation, abs tol).
+
+    n-periodic means max_k |P_{k+n} - P_k| <= tol·max(1, max |P|) over the whole window
+    (which must hold at least 2n points); the smallest such n is the period. Near a period
+    doubling an orbit of period d approaches slowly along its flip direction: the window then
+    passes as 2d-periodic while |P_{k+d} - P_k| is still shrinking. Such a window is called
+    unsettled (period None; best candidate d, deviation its last-quarter value), not 2d.
+    """
+    P = np.asarray(P, dtype=float)
+    if P.shape[0] < 2 or not np.all(np.isfinite(P)):
+        return None, 1, float("inf"), tol
+    abs_tol = tol * max(1.0, float(np.max(np.abs(P))))
+    best_n, best_dev = 1, float("inf")
+    for n in range(1, min(max_period, P.shape[0] // 2) + 1):
+        dev = float(np.max(np.linalg.norm(P[n:] - P[:-n], axis=1)))
+        if dev < best_dev:
+            best_n, best_dev = n, dev
+        if dev <= abs_tol:
+            for d in range(1, n):
+                if n % d:
+                    continue
+                gaps = np.linalg.norm(P[d:] - P[:-d], axis=1)
+                quarter = max(1, gaps.size // 4)
+                first, last = gaps[:quarter].mean(), gaps[-quarter:].mean()
+                if gaps.size >= 8 and last < _SHRINKING * first:
+                    return None, d, float(gaps[-quarter:].max()), abs_tol
+            return n, n, dev, abs_tol
+    return None, best_n, best_dev, abs_tol
+
+
 def steady_state(trajectory: Trajectory, *, max_period: int = 32, tol: float = 1e-6) -> SteadyState:
     """Period and motion type of the window of ``trajectory``.
 
@@ -35,7 +71,8 @@ def steady_state(trajectory: Trajectory, *, max_period: int = 32, tol: float = 1
     repetitions (2n points). The smallest such n is the period. Near a period doubling the
     sequence settles slowly; then no n passes, the period is None and ``deviation`` says
     how far the best candidate was from settled. A claim of periodicity is never made from
-    a window that has not settled.
+    a window that has not settled, nor from one still converging onto a lower period
+    (see :func:`classify_poincare`).
 
     Parameters
     ----------
@@ -51,18 +88,7 @@ def steady_state(trajectory: Trajectory, *, max_period: int = 32, tol: float = 1
         raise ValueError(f"max_period must be an integer >= 1, got {max_period!r}")
     if not tol > 0.0:
         raise ValueError(f"tol must be > 0, got {tol!r}")
-    P = trajectory.poincare
-    scale = max(1.0, float(np.max(np.abs(P))))
-    abs_tol = tol * scale
-    best_n, best_dev = 1, np.inf
-    period = None
-    for n in range(1, min(max_period, P.shape[0] // 2) + 1):
-        dev = float(np.max(np.linalg.norm(P[n:] - P[:-n], axis=1)))
-        if dev < best_dev:
-            best_n, best_dev = n, dev
-        if dev <= abs_tol:
-            period, best_n, best_dev = n, n, dev
-            break
+    period, best_n, best_dev, abs_tol = classify_poincare(trajectory.poincare, tol=tol, max_period=max_period)
     u_min = float(np.min(trajectory.period_u_min))
     u_max = float(np.max(trajectory.period_u_max))
     return SteadyState(

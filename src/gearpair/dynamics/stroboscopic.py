@@ -26,7 +26,7 @@ from .._kernels.integrator import integrate_periods
 from ..integrate import _kernel_inputs
 from ..model import GearPair
 from ..results import STATUS_BY_CODE, MotionType
-from ..steady import motion_type
+from ..steady import classify_poincare, motion_type
 
 __all__ = ["StroboscopicMap", "WindowState", "classify_window", "vary", "SCALAR_PARAMETERS",
            "window_kernel", "batch_kernel"]
@@ -218,19 +218,10 @@ class WindowState:
 
 def classify_window(points: np.ndarray, u_min: float, u_max: float, *, tol: float = 1e-6,
                     max_period: int = 32) -> WindowState:
-    """Period (or None) and motion type of the Poincaré points ``points`` (shape (K, 2))."""
-    P = np.asarray(points, dtype=float)
-    if P.shape[0] < 2 or not np.all(np.isfinite(P)):
-        return WindowState(None, None, math.inf, 1)
-    abs_tol = tol * max(1.0, float(np.max(np.abs(P))))
-    best_n, best_dev = 1, math.inf
-    for n in range(1, min(max_period, P.shape[0] // 2) + 1):
-        dev = float(np.max(np.linalg.norm(P[n:] - P[:-n], axis=1)))
-        if dev < best_dev:
-            best_n, best_dev = n, dev
-        if dev <= abs_tol:
-            return WindowState(n, motion_type(u_min, u_max), dev, n)
-    return WindowState(None, None, best_dev, best_n)
+    """Period (or None) and motion type of the Poincaré points ``points`` (shape (K, 2)),
+    by the rule of :func:`gearpair.steady.classify_poincare`."""
+    period, best_n, dev, _ = classify_poincare(points, tol=tol, max_period=max_period)
+    return WindowState(period, motion_type(u_min, u_max) if period is not None else None, dev, best_n)
 
 
 # --------------------------------------------------------------------------- Python interface
