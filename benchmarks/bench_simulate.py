@@ -6,7 +6,11 @@ right-hand sides, terminal events on u = ±1, restart at each). gearpair is meas
 its first call in the process (numba cache load) and a cold compile (fresh cache, in a
 subprocess) are reported separately.
 
-Run:  python benchmarks/bench_simulate.py [--scipy-periods N] [--periods N] [--no-cold]
+``--against REV`` also times another revision of gearpair (e.g. the last release, or the
+commit before a refactoring) in alternating rounds with this one, each in its own warm
+worker process, and prints the ratio of their best times.
+
+Run from the repository's root:  python -m benchmarks.bench_simulate [--against REV] [--rounds N]
 """
 
 from __future__ import annotations
@@ -19,11 +23,10 @@ import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from gearpair import preset, simulate
+from tests.scipy_reference import solve_reference_model
 
-from gearpair import preset, simulate  # noqa: E402
-from tests.scipy_reference import solve_reference_model  # noqa: E402
+from ._workers import ROOT, Worker, checkout
 
 CASES = {
     "Fig. 10, Ω = 0.2205 (chaotic, many impacts)": ("fig10", 0.2205),
@@ -52,12 +55,44 @@ def cold_compile_seconds() -> float:
     return float(out.stdout.strip().splitlines()[-1])
 
 
+def against(rev: str, periods: int, rounds: int, processes: int = 3) -> None:
+    """This tree's gearpair and revision ``rev``'s, timed in alternating rounds.
+
+    Each version runs in ``processes`` worker processes (a process's speed can differ from
+    another's by a few per cent: where the kernels land in memory), and its best time counts.
+    """
+    with tempfile.TemporaryDirectory() as tmp:
+        other = checkout(rev, Path(tmp))
+        workers = [(k, Worker(src, label)) for k, (src, label) in enumerate(((ROOT / "src", "this tree"), (other, rev)))
+                   for _ in range(processes)]
+        try:
+            print(f"\nthis tree against {rev}: best of {rounds} alternating rounds in {processes} processes each, "
+                  f"{periods} periods a run, rtol = atol = {RTOL:g}")
+            print(f"{'case':46s} {'this, per s':>12s} {rev[:12]:>12s} {'ratio':>7s}  same result")
+            for label, (name, omega) in CASES.items():
+                best = [float("inf"), float("inf")]
+                answers = [None, None]
+                for r in range(rounds):
+                    for k, w in (workers if r % 2 == 0 else workers[::-1]):
+                        answers[k] = w.time(preset=name, omega=omega, periods=periods, rtol=RTOL, atol=ATOL, repeat=3)
+                        best[k] = min(best[k], answers[k]["seconds"])
+                same = answers[0]["y_end"] == answers[1]["y_end"] and answers[0]["stats"] == answers[1]["stats"]
+                print(f"{label:46s} {periods / best[0]:12.0f} {periods / best[1]:12.0f} {best[1] / best[0]:6.3f}x  "
+                      f"{'bitwise' if same else 'DIFFERENT'}")
+        finally:
+            for _, w in workers:
+                w.close()
+    print("ratio: the other revision's best time / this tree's (above 1: this tree is faster)")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--periods", type=int, default=2000, help="periods per gearpair run")
     parser.add_argument("--scipy-periods", type=int, default=30, help="periods per scipy run")
-    parser.add_argument("--rounds", type=int, default=5, help="alternating rounds of both codes (default 5)")
+    parser.add_argument("--rounds", type=int, default=5, help="alternating rounds (default 5)")
     parser.add_argument("--no-cold", action="store_true", help="skip the cold-compile measurement")
+    parser.add_argument("--against", metavar="REV", help="also time this git revision of gearpair against this tree")
+    parser.add_argument("--no-scipy", action="store_true", help="skip the comparison with scipy")
     args = parser.parse_args()
 
     t = time.perf_counter()
@@ -66,6 +101,13 @@ def main() -> None:
     print(f"gearpair first call in this process (import + numba cache load): {first_call:.2f} s")
     if not args.no_cold:
         print(f"gearpair cold compile (empty numba cache, fresh process):       {cold_compile_seconds():.2f} s")
+    if not args.no_scipy:
+        compare_with_scipy(args)
+    if args.against:
+        against(args.against, args.periods, args.rounds)
+
+
+def compare_with_scipy(args) -> None:
     print(f"rtol = {RTOL:g}, atol = {ATOL:g}, DOP853 in both\n")
     print(f"{'case':46s} {'gearpair per s':>15s} {'(long run)':>11s} {'scipy per s':>12s} {'ratio':>7s} "
           f"{'(long)':>7s} {'|Δy|':>9s}")

@@ -4,32 +4,33 @@ In region ``r`` (+1: u >= 1, 0: |u| < 1, -1: u <= -1) the equation is linear,
 ``u'' + 2 zeta u' + k_r w(t) (u - r) = f(t)`` with k_r = 1 in contact and 0 in free flight,
 so each region's right-hand side is smooth: the integrator never evaluates one across u = ±1.
 
-Parameters are packed as ``par = [zeta, omega, f0]`` and ``harm = [p, q, a, b]`` (shape
-``(4, H)``): w(t) = 1 + Σ p_n cos nΩt + q_n sin nΩt, f(t) = f0 + Σ a_n cos nΩt + b_n sin nΩt.
-A state of length 6 carries the state transition matrix Φ (row-major) after (u, v).
+``par``, ``harm`` and the state are those of the kernel contract (:mod:`.contract`):
+w(t) = 1 + Σ p_n cos nΩt + q_n sin nΩt, f(t) = f0 + Σ a_n cos nΩt + b_n sin nΩt, and a
+state of length 6 carries the state transition matrix Φ (row-major) after (u, v).
 """
 
 import math
 
 from ._jit import jit
+from .contract import F0, FORCING_COS, FORCING_SIN, OMEGA, STIFFNESS_COS, STIFFNESS_SIN, VARIATIONAL_DIM, ZETA
 
 
 @jit
 def stiffness_and_force(t, par, harm):
     """w(t) and f(t); the harmonics n >= 2 by the angle-addition recurrence (one cos, one sin)."""
-    return harmonic_sums(math.cos(par[1] * t), math.sin(par[1] * t), par, harm)
+    return harmonic_sums(math.cos(par[OMEGA] * t), math.sin(par[OMEGA] * t), par, harm)
 
 
 @jit
 def harmonic_sums(c1, s1, par, harm):
     """w and f at the instant where cos Ωt = c1 and sin Ωt = s1."""
     w = 1.0
-    f = par[2]
+    f = par[F0]
     cn = c1
     sn = s1
     for n in range(harm.shape[1]):
-        w += harm[0, n] * cn + harm[1, n] * sn
-        f += harm[2, n] * cn + harm[3, n] * sn
+        w += harm[STIFFNESS_COS, n] * cn + harm[STIFFNESS_SIN, n] * sn
+        f += harm[FORCING_COS, n] * cn + harm[FORCING_SIN, n] * sn
         cn, sn = cn * c1 - sn * s1, sn * c1 + cn * s1
     return w, f
 
@@ -45,10 +46,10 @@ def rhs(t, y, region, par, harm, out):
 def rhs_given(w, f, y, region, par, out):
     """dy/dt once w(t) and f(t) are known (the integrator computes them by angle addition)."""
     k = w if region != 0 else 0.0
-    two_zeta = 2.0 * par[0]
+    two_zeta = 2.0 * par[ZETA]
     out[0] = y[1]
     out[1] = f - two_zeta * y[1] - k * (y[0] - region)
-    if y.shape[0] == 6:
+    if y.shape[0] == VARIATIONAL_DIM:
         # dΦ/dt = J Φ with J = [[0, 1], [-k w, -2ζ]]: the Jacobian of this region only,
         # because the saltation matrix at u = ±1 is the identity (g is continuous).
         out[2] = y[4]
