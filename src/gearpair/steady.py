@@ -1,10 +1,17 @@
-"""Steady state of a direct integration: period of the Poincaré sequence and motion type."""
+"""Steady state of a direct integration: period of the Poincaré sequence and motion type.
+
+The rule is the compiled one of :mod:`gearpair._kernels.classify`, which the orbit diagram,
+basins and parameter maps apply too: a window is classified the same way wherever it is read.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 
-from .results import MotionType, SteadyState, Trajectory
+from . import _validate
+from ._kernels.classify import classify_window, motion_type_code
+from .encoding import MotionType, period_or_none, type_from_code
+from .results import SteadyState, Trajectory
 
 __all__ = ["steady_state", "motion_type", "classify_poincare"]
 
@@ -16,88 +23,59 @@ def motion_type(u_min: float, u_max: float) -> MotionType:
     impacts (contact on one side only, and free flight); III: two-sided impacts
     (u > 1 and u < -1 both reached); IV: never in contact (|u| <= 1).
     """
-    if u_min >= 1.0 or u_max <= -1.0:
-        return MotionType.I
-    touches_upper = u_max > 1.0
-    touches_lower = u_min < -1.0
-    if touches_upper and touches_lower:
-        return MotionType.III
-    if touches_upper or touches_lower:
-        return MotionType.II
-    return MotionType.IV
+    return type_from_code(motion_type_code(float(u_min), float(u_max)))
 
 
-# A window still converging onto a lower period shrinks by at least this factor from its first
-# quarter to its last; a settled n-periodic orbit keeps |P_{k+d} - P_k| constant to rounding.
-_SHRINKING = 0.95
+def classify_poincare(P, u_min: float = 0.0, u_max: float = 0.0, *, tol: float = 1e-6, max_period: int = 32):
+    """Period, motion type and settling of Poincaré points ``P`` (shape (K, 2)) by the one rule.
 
-
-def classify_poincare(P: np.ndarray, *, tol: float = 1e-6, max_period: int = 32):
-    """Period of a Poincaré sequence: (period or None, best candidate n, its deviation, abs tol).
-
-    n-periodic means max_k |P_{k+n} - P_k| <= tol·max(1, max |P|) over the whole window
-    (which must hold at least 2n points); the smallest such n is the period. Near a period
-    doubling an orbit of period d approaches slowly along its flip direction: the window then
-    passes as 2d-periodic while |P_{k+d} - P_k| is still shrinking. Such a window is called
-    unsettled (period None; best candidate d, deviation its last-quarter value), not 2d.
+    Returns
+    -------
+    period : int or None
+        n, or None when not periodic to ``tol`` (or still converging onto a lower period).
+    type : MotionType or None
+        From ``u_min`` and ``u_max``, for a periodic window.
+    deviation : float
+        max_k |P_{k+n} - P_k| for the period, or for the best candidate.
+    best_period : int
+    abs_tol : float
+        The absolute tolerance applied, tol · max(1, max |P|).
     """
-    P = np.asarray(P, dtype=float)
-    if P.shape[0] < 2 or not np.all(np.isfinite(P)):
-        return None, 1, float("inf"), tol
-    abs_tol = tol * max(1.0, float(np.max(np.abs(P))))
-    best_n, best_dev = 1, float("inf")
-    for n in range(1, min(max_period, P.shape[0] // 2) + 1):
-        dev = float(np.max(np.linalg.norm(P[n:] - P[:-n], axis=1)))
-        if dev < best_dev:
-            best_n, best_dev = n, dev
-        if dev <= abs_tol:
-            for d in range(1, n):
-                if n % d:
-                    continue
-                gaps = np.linalg.norm(P[d:] - P[:-d], axis=1)
-                quarter = max(1, gaps.size // 4)
-                first, last = gaps[:quarter].mean(), gaps[-quarter:].mean()
-                if gaps.size >= 8 and last < _SHRINKING * first:
-                    return None, d, float(gaps[-quarter:].max()), abs_tol
-            return n, n, dev, abs_tol
-    return None, best_n, best_dev, abs_tol
+    P = np.ascontiguousarray(P, dtype=np.float64)
+    if P.ndim != 2 or P.shape[1] != 2:
+        raise ValueError(f"P must have shape (K, 2), got {P.shape}")
+    tol = _validate.positive("tol", tol)
+    max_period = _validate.count("max_period", max_period, 1)
+    n, code, dev, best, abs_tol = classify_window(P, float(u_min), float(u_max), tol, max_period)
+    return period_or_none(n), type_from_code(code), float(dev), int(best), float(abs_tol)
 
 
-def steady_state(trajectory: Trajectory, *, max_period: int = 32, tol: float = 1e-6) -> SteadyState:
+def steady_state(trajectory: Trajectory, *, max_period: int | None = None, tol: float | None = None) -> SteadyState:
     """Period and motion type of the window of ``trajectory``.
 
     The Poincaré sequence P_k is called n-periodic when max_k |P_{k+n} - P_k| <= tol * scale
     over the whole window (scale = max(1, max |P|)), with the window holding at least two
-    repetitions (2n points). The smallest such n is the period. Near a period doubling the
-    sequence settles slowly; then no n passes, the period is None and ``deviation`` says
-    how far the best candidate was from settled. A claim of periodicity is never made from
-    a window that has not settled, nor from one still converging onto a lower period
-    (see :func:`classify_poincare`).
+    repetitions (2n points); the smallest such n is the period. A window still converging onto
+    a lower period (near a period doubling) is unsettled, whatever its length: the period is
+    None and ``deviation`` says how far the best candidate was from settled. A claim of
+    periodicity is never made from a window that has not settled
+    (:mod:`gearpair._kernels.classify`).
 
     Parameters
     ----------
     trajectory : Trajectory
-    max_period : int
-        Largest period tried (at most half the window).
-    tol : float
-        Relative tolerance on the Poincaré points.
+    max_period : int, optional
+        Largest period tried (at most half the window); default the trajectory's window setting.
+    tol : float, optional
+        Relative tolerance on the Poincaré points; default the trajectory's window setting.
     """
     if not trajectory.status.ok:
         raise ValueError(f"trajectory did not finish: {trajectory.message}")
-    if not isinstance(max_period, int) or max_period < 1:
-        raise ValueError(f"max_period must be an integer >= 1, got {max_period!r}")
-    if not tol > 0.0:
-        raise ValueError(f"tol must be > 0, got {tol!r}")
-    period, best_n, best_dev, abs_tol = classify_poincare(trajectory.poincare, tol=tol, max_period=max_period)
+    window = trajectory.window
     u_min = float(np.min(trajectory.period_u_min))
     u_max = float(np.max(trajectory.period_u_max))
-    return SteadyState(
-        period=period,
-        type=motion_type(u_min, u_max) if period is not None else None,
-        u_max=u_max,
-        u_min=u_min,
-        amplitude=0.5 * (u_max - u_min),
-        deviation=best_dev,
-        best_period=best_n,
-        tol=abs_tol,
-    )
+    period, mtype, dev, best, abs_tol = classify_poincare(
+        trajectory.poincare, u_min, u_max, tol=window.tol if tol is None else tol,
+        max_period=window.max_period if max_period is None else max_period)
+    return SteadyState(period=period, type=mtype, u_max=u_max, u_min=u_min, amplitude=0.5 * (u_max - u_min),
+                       deviation=dev, best_period=best, tol=abs_tol)
