@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 
 from gearpair import preset, simulate, steady_state
-from gearpair.dynamics import (StroboscopicMap, bifurcation_diagram, cascade, classify_window,
-                               interval_section, lyapunov_exponents, sweep_values, transient_lifetime, vary)
-from gearpair.dynamics.grid import classify_kernel
+from gearpair.dynamics import (StroboscopicMap, bifurcation_diagram, interval_section, lyapunov_exponents,
+                               sweep_values, transient_lifetime)
 from gearpair.results import MotionType
+from gearpair.steady import classify_poincare
+from gearpair.system import with_parameter
 
 
 @pytest.fixture(scope="module")
@@ -49,7 +50,7 @@ def test_fig10_cascade_1_2_4_chaos_crisis_back_to_1(fig10_sweep):
     assert d.period[_at(d, 0.2220)] == 2 and d.period[_at(d, 0.2219)] == 2
     assert d.period[_at(d, 0.2215)] == 4
     assert d.period[_at(d, 0.2203)] == 0
-    changes = cascade(d)
+    changes = d.changes()
     assert [(c["from"], c["to"]) for c in changes] == [(1, 2), (2, 4), (4, None), (None, 1)]
     # Every periodic motion of the cascade has double-sided impacts (u crosses both ±1).
     assert all(t is MotionType.III for t, p in zip(d.types, d.period) if p)
@@ -97,21 +98,6 @@ def test_section_phase_is_a_time_origin_shift():
     np.testing.assert_allclose(smap(*tr.poincare[0], n=2), tr.poincare[2], atol=1e-8)
 
 
-def test_classification_rules_agree():
-    # The compiled rule of the grids, the Python rule of the sweeps and steady_state() agree.
-    for omega, u0 in ((0.61, 1.5), (0.61, -2.0), (0.61, 0.0)):
-        tr = simulate(preset("fig5", omega=omega), u0, 0.0, transient=200, periods=16, samples_per_period=0)
-        s = steady_state(tr)
-        w = classify_window(tr.poincare, s.u_min, s.u_max)
-        n, code, dev = classify_kernel(tr.poincare, s.u_min, s.u_max, 1e-6, 32)
-        assert w.period == s.period == n and w.type == s.type
-        assert ("", "I", "II", "III", "IV")[code] == s.type.value
-        assert dev == w.deviation
-    chaotic = simulate(preset("fig10", omega=0.2205), transient=100, periods=32, samples_per_period=0)
-    assert classify_window(chaotic.poincare, -2, 2).period is None
-    assert classify_kernel(chaotic.poincare, -2.0, 2.0, 1e-6, 32)[0] == 0
-
-
 @pytest.mark.parametrize("name, omega, u0", [("fig10", 0.2205, 0.0), ("fig5", 0.61, 1.5)])
 def test_lyapunov_sum_is_minus_two_zeta(name, omega, u0):
     model = preset(name, omega=omega)
@@ -145,16 +131,16 @@ def test_lyapunov_exponents_of_a_periodic_orbit_are_its_floquet_exponents(name, 
     assert np.all(np.abs(r.exponents - floquet) <= tol), (r.exponents, floquet, tol)
 
 
-def test_vary_follows_the_paper_parameters():
+def test_with_parameter_follows_the_paper_parameters():
     m = preset("fig10")
-    assert vary(m, "eps", 0.05).zeta == pytest.approx(0.05 * 0.1)  # ζ = εμ (eq. 4)
-    assert vary(m, "mu", 0.2).zeta == pytest.approx(0.03 * 0.2)
-    assert vary(m, "f1", 3.0).forcing_cos == (0.03 * 3.0,)
-    assert vary(m, "f0", 0.1).paper["f0"] == 0.1 and vary(m, "f0", 0.1).paper["mu"] == 0.1
+    assert with_parameter(m, "eps", 0.05).zeta == pytest.approx(0.05 * 0.1)  # ζ = εμ (eq. 4)
+    assert with_parameter(m, "mu", 0.2).zeta == pytest.approx(0.03 * 0.2)
+    assert with_parameter(m, "f1", 3.0).forcing_cos == (0.03 * 3.0,)
+    assert with_parameter(m, "f0", 0.1).paper["f0"] == 0.1 and with_parameter(m, "f0", 0.1).paper["mu"] == 0.1
     with pytest.raises(ValueError, match="parameter must be one of"):
-        vary(m, "gamma", 1.0)
+        with_parameter(m, "gamma", 1.0)
     with pytest.raises(ValueError, match="eq. 4"):
-        vary(preset("fig7a"), "eps", 0.1)
+        with_parameter(preset("fig7a"), "eps", 0.1)
 
 
 def test_bad_sweep_input_is_refused_with_the_parameter_named():
@@ -165,7 +151,7 @@ def test_bad_sweep_input_is_refused_with_the_parameter_named():
         sweep_values(float("nan"), 0.219, 3)
     with pytest.raises(ValueError, match=r"omega must be finite and > 0"):
         bifurcation_diagram(m, "omega", [0.22, -0.1], transient=1, periods=2)
-    with pytest.raises(ValueError, match=r"periods must be an integer >= 2"):
+    with pytest.raises(ValueError, match=r"periods must be >= 2"):
         bifurcation_diagram(m, "omega", [0.22], periods=1)
 
 
@@ -198,8 +184,8 @@ def test_transient_chaos_settles_on_the_period_1_motion():
     # The n = 1 motion's multipliers have modulus exp(-ζT) = 0.92 (a complex pair): 300 more
     # periods bring the settled state from the 1e-6 steps of the lifetime rule to rounding level.
     w = StroboscopicMap(model).window(*chaotic, transient=life + 300, periods=16)
-    state = classify_window(w.points, w.u_min, w.u_max)
-    assert state.period == 1 and state.type is MotionType.III
+    period, mtype, *_ = classify_poincare(w.points, w.u_min, w.u_max)
+    assert period == 1 and mtype is MotionType.III
     on_orbit = transient_lifetime(model, *w.points[-1], max_periods=1000)
     assert on_orbit == 0
 

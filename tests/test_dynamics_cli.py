@@ -88,7 +88,7 @@ def test_basins_and_map_commands(capsys, tmp_path):
 def test_figures_of_lyapunov_basins_and_sections(capsys, tmp_path):
     from gearpair import preset
     from gearpair.dynamics import interval_section
-    from gearpair.plotting_dynamics import plot_section
+    from gearpair.plotting import plot_section
 
     code, _, err = run(capsys, "lyapunov", *FIG10, "--transient", "20", "--periods", "16",
                        "--plot", str(tmp_path / "l.png"), "--out", str(tmp_path / "l.csv"))
@@ -108,7 +108,10 @@ def test_figures_of_lyapunov_basins_and_sections(capsys, tmp_path):
     (["bifurcation", "--range", "nan", "0.219"], "range START must be finite, got nan"),
     (["bifurcation", "--omega", "0.2", "--range", "0.227", "0.219"], "--omega cannot be combined"),
     (["bifurcation", "--param", "gamma", "--range", "0", "1"], "invalid choice: 'gamma'"),
-    (["basins", "--points", "0", "10"], "points along u must be an integer >= 1, got 0"),
+    (["basins", "--points", "0", "10"], "--points NU must be an integer >= 1, got 0"),
+        (["bifurcation", "--range", "0.227", "0.219", "--phase", "7"], "phase must be in [0, 2π), got 7.0"),
+        (["bifurcation", "--range", "0.227", "0.219", "--rtol", "0"], "rtol must be finite and in [1e-14, 1), got 0.0"),
+        (["bifurcation", "--range", "0.227", "0.219", "--lyapunov", "--blocks", "1"], "blocks must be an integer in 2..128, got 1"),
     (["map", "--x-range", "0.2", "0.3", "--y-range", "0", "1", "--y-points", "0"],
      "--y-points must be an integer >= 1, got 0"),
     (["map", "--x-range", "0.2", "0.3", "--y-range", "0", "1", "--workers", "0"],

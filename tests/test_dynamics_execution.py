@@ -6,9 +6,10 @@ import xarray as xr
 
 from gearpair import preset
 from gearpair.dynamics import (basins_of_attraction, bifurcation_diagram, bifurcation_diagrams, lyapunov_exponents,
-                               parameter_map, vary)
+                               parameter_map)
 from gearpair.execution import DaskExecutor, Progress, SerialExecutor, ThreadExecutor, executor
-from gearpair.results import MotionType
+from gearpair.results import MotionType, Status
+from gearpair.system import with_parameter
 
 # Small grids keep each job near a second; the full-size ones are in benchmarks/bench_dynamics.py.
 BASIN = dict(u_range=(-3.0, 3.0), v_range=(-1.5, 1.5), points=(10, 8), transient=200, periods=16)
@@ -43,12 +44,18 @@ def test_fig5_basins_hold_the_three_coexisting_period_1_motions(serial_basins):
     assert {(1, MotionType.I), (1, MotionType.II), (1, MotionType.III)} <= found
     assert sum(a.fraction for a in b.attractors) == pytest.approx(1.0)
     assert b.labels.shape == (10, 8) and b.labels.min() >= 0
-    # A grid point started on an attractor's own Poincaré point is in that attractor's basin.
+    # Every point carries the label of an attractor, and each attractor's share is its label's.
     for a in b.attractors:
-        i = np.argmin(np.abs(b.u0 - a.points[0, 0]))
-        j = np.argmin(np.abs(b.v0 - a.points[0, 1]))
-        assert np.all(np.isin(b.labels, [x.label for x in b.attractors]))
-        assert 0 <= b.labels[i, j] < len(b.attractors)
+        assert np.count_nonzero(b.labels == a.label) == round(a.fraction * b.labels.size)
+    # A run started exactly on an attractor's Poincaré point stays on it: a one-point grid
+    # there finds the same attractor (period, type, points to the match tolerance).
+    for a in (a for a in b.attractors if a.period):
+        (u, v) = a.points[0]
+        alone = basins_of_attraction(preset("fig5"), executor=SerialExecutor(), progress=False,
+                                     **(BASIN | {"u_range": (u, u), "v_range": (v, v), "points": (1, 1)}))
+        (only,) = alone.attractors
+        assert alone.labels[0, 0] == 0 and (only.period, only.type) == (a.period, a.type)
+        assert np.min(np.linalg.norm(only.points - a.points[0], axis=1)) < 1e-3
 
 
 def test_threads_give_the_serial_result(serial_basins):
@@ -86,13 +93,13 @@ def test_map_points_are_single_runs_of_their_parameters():
     pmap = _map(ThreadExecutor(2))
     model = preset("fig10")
     for i, j in ((0, 0), (3, 1), (5, 2)):
-        m = vary(vary(model, "omega", pmap.values[0][i]), "f0", pmap.values[1][j])
+        m = with_parameter(with_parameter(model, "omega", pmap.values[0][i]), "f0", pmap.values[1][j])
         r = lyapunov_exponents(m, 0.0, 0.0, transient=MAP["transient"], periods=MAP["periods"])
         assert pmap.lyapunov[i, j] == r.exponents[0] and pmap.lyapunov_error[i, j] == r.error[0]
         d = bifurcation_diagram(m, "omega", [m.omega], lyapunov=True, **MAP)
         assert pmap.period[i, j] == d.period[0] and pmap.u_max[i, j] == d.u_max[0]
     assert np.all(pmap.lyapunov[pmap.period > 0] < 0.0)
-    assert np.all(pmap.status == 0)
+    assert all(s is Status.SUCCESS for s in pmap.status.ravel())
 
 
 def test_interrupted_job_resumes_without_recomputing_finished_chunks(tmp_path):

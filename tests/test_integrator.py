@@ -7,7 +7,8 @@ import pytest
 
 from gearpair import GearPair, MotionType, Status, preset, simulate, steady_state
 from gearpair._kernels.integrator import integrate_periods
-from gearpair.integrate import IntegrationError, _kernel_inputs
+from gearpair.integrate import IntegrationError
+from gearpair.system import kernel_inputs
 
 
 def contact_closed_form(zeta, omega, f0, a, b, u0, v0, t):
@@ -116,7 +117,7 @@ def test_poincare_phase_points_lie_on_the_dense_trajectory():
     T = model.period
     times = on_section.poincare_t
     assert np.allclose(times, phase / model.omega + T * np.arange(4, 9), rtol=0, atol=1e-12)
-    par, harm = _kernel_inputs(model)
+    par, harm = kernel_inputs(model)
     out = integrate_periods(np.array([0.2, 0.1]), 0.0, 10, 0.0, par, harm, 1e-12, 1e-14, 10**6, 0.0, times)
     samples = out[5]
     assert np.allclose(samples, on_section.poincare, rtol=0, atol=1e-9)
@@ -126,7 +127,7 @@ def test_liouville_identity_of_the_state_transition_matrix():
     # det Φ(nT) = exp(-2ζ nT) exactly (Liouville): trace of the Jacobian is -2ζ in every
     # region, and the saltation matrix at u = ±1 is the identity.
     model = preset("fig5")
-    par, harm = _kernel_inputs(model)
+    par, harm = kernel_inputs(model)
     for u0, v0, n in [(0.0, 0.0, 3), (1.5, 0.0, 2), (-2.0, 0.0, 4)]:
         y0 = np.array([u0, v0, 1.0, 0.0, 0.0, 1.0])
         out = integrate_periods(y0, 0.0, n, 0.0, par, harm, 1e-12, 1e-14, 10**6, 0.0, np.empty(0))
@@ -173,7 +174,8 @@ def test_max_steps_gives_a_status_not_a_number():
     [
         (dict(periods=-1), "periods must be an integer >= 1, got -1"),
         (dict(transient=2.5), "transient must be an integer >= 0, got 2.5"),
-        (dict(rtol=0.0), "rtol must be finite and > 0, got 0.0"),
+        (dict(rtol=0.0), r"rtol must be finite and in \[1e-14, 1\), got 0.0"),
+        (dict(rtol=10.0), r"rtol must be finite and in \[1e-14, 1\), got 10.0"),
         (dict(phase=7.0), r"phase must be in \[0, 2π\), got 7.0"),
         (dict(u0=float("nan")), "u0 must be finite, got nan"),
     ],

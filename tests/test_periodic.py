@@ -133,7 +133,7 @@ def test_failure_is_reported_not_hidden():
 @pytest.mark.parametrize(
     "kwargs, match",
     [(dict(period=0), "period must be an integer in 1..64"), (dict(phase=-1.0), "phase must be in"),
-     (dict(tol=0.0), "tol must be > 0")],
+     (dict(tol=0.0), "tol must be finite and > 0")],
 )
 def test_bad_shooting_arguments(kwargs, match):
     with pytest.raises(ValueError, match=match):
@@ -145,7 +145,7 @@ def test_empty_range_and_unknown_parameter_are_refused():
         response_diagram(preset("fig5"), 0.6, 0.6)
     with pytest.raises(ValueError, match="parameter must be one of"):
         response_diagram(preset("fig5"), 0.1, 0.2, parameter="speed")
-    with pytest.raises(ValueError, match="paper's eq. 4 form"):
+    with pytest.raises(ValueError, match="one of the paper's eq. 4"):
         response_diagram(GearPair(zeta=0.02, omega=0.5), 0.1, 0.2, parameter="eps")
 
 
@@ -213,7 +213,7 @@ def test_continuation_in_other_parameters_agrees_with_direct_shooting(parameter,
     # Type I motion of Fig. 5, continued in another parameter; every fifth point is checked
     # against an orbit shot afresh in a model built with that value (a second route to the
     # same fixed point: agreement to the corrector's tolerance, ~1e-9).
-    from gearpair.periodic.parameters import with_parameter
+    from gearpair.system import with_parameter
 
     model = preset("fig5")
     orbit = find_orbit(model, 1.39, 0.0)

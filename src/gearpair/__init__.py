@@ -20,6 +20,7 @@ _EXPORTS = {
     "PRESETS": "presets",
     "load_config": "config",
     "ConfigError": "config",
+    "WindowOptions": "options",
     "simulate": "integrate",
     "IntegrationError": "integrate",
     "steady_state": "steady",
@@ -27,8 +28,10 @@ _EXPORTS = {
     "Trajectory": "results",
     "SteadyState": "results",
     "Crossings": "results",
-    "MotionType": "results",
-    "Status": "results",
+    "MotionType": "encoding",
+    "Status": "encoding",
+    "with_parameter": "system",
+    "PARAMETERS": "system",
 }
 
 __all__ = sorted(_EXPORTS)

@@ -1,10 +1,23 @@
-"""Argument checks shared by the public functions: each error names the parameter, the rule
-and the value received."""
+"""Argument checks shared by every public function, the TOML reader and the command line.
+
+Each error names the parameter, the rule and the value received: :class:`KindError` when the
+value is not of the right kind (not a number, not an integer), ValueError when it breaks the rule.
+"""
 
 from __future__ import annotations
 
 import math
 import numbers
+
+TWO_PI = 2.0 * math.pi
+
+
+class KindError(TypeError, ValueError):
+    """A parameter of the wrong kind (a string where a number belongs, a float for a count).
+
+    Both a TypeError, as Python has it, and a ValueError, so that whoever catches bad input as
+    ValueError (the command line does) catches this too.
+    """
 
 
 def real(name: str, value, rule: str = "finite", ok=None) -> float:
@@ -14,19 +27,63 @@ def real(name: str, value, rule: str = "finite", ok=None) -> float:
     """
     if type(value) is not float:  # the common case skips the slow abstract-class check
         if isinstance(value, bool) or not isinstance(value, numbers.Real):
-            raise TypeError(f"{name} must be a real number, got {value!r}")
+            raise KindError(f"{name} must be a real number, got {value!r}")
         value = float(value)
     if not math.isfinite(value) or (ok is not None and not ok(value)):
         raise ValueError(f"{name} must be {rule}, got {value!r}")
     return value
 
 
+def positive(name: str, value) -> float:
+    """A finite real number > 0."""
+    return real(name, value, "finite and > 0", lambda x: x > 0.0)
+
+
+def nonnegative(name: str, value) -> float:
+    """A finite real number >= 0."""
+    return real(name, value, "finite and >= 0", lambda x: x >= 0.0)
+
+
+def phase(name: str, value) -> float:
+    """A section phase in radians, in [0, 2π)."""
+    return real(name, value, "in [0, 2π)", lambda x: 0.0 <= x < TWO_PI)
+
+
+def rtol(name: str, value) -> float:
+    """A relative tolerance of the integrator: double precision bounds it below, 1 above."""
+    return real(name, value, "finite and in [1e-14, 1)", lambda x: 1e-14 <= x < 1.0)
+
+
 def count(name: str, value, minimum: int, maximum: int | None = None) -> int:
-    """``value`` as an int in [minimum, maximum], or ValueError naming the rule."""
+    """``value`` as an int in [minimum, maximum], or TypeError / ValueError naming the rule."""
     if type(value) is int and value >= minimum and (maximum is None or value <= maximum):
         return value
     rule = f">= {minimum}" if maximum is None else f"in {minimum}..{maximum}"
-    if (isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < minimum
-            or (maximum is not None and value > maximum)):
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise KindError(f"{name} must be an integer {rule}, got {value!r}")
+    if value < minimum or (maximum is not None and value > maximum):
         raise ValueError(f"{name} must be an integer {rule}, got {value!r}")
     return int(value)
+
+
+def flag(name: str, value) -> bool:
+    """A boolean (True or False, not a number standing for one)."""
+    if not isinstance(value, bool):
+        raise KindError(f"{name} must be True or False, got {value!r}")
+    return value
+
+
+def choice(name: str, value, choices) -> str:
+    """One of ``choices``."""
+    if value not in choices:
+        raise ValueError(f"{name} must be one of {', '.join(map(str, choices))}, got {value!r}")
+    return value
+
+
+def interval(name: str, start, stop) -> tuple[float, float]:
+    """A range (START, STOP) of two finite numbers that differ (either order)."""
+    start = real(f"{name} START", start)
+    stop = real(f"{name} STOP", stop)
+    if start == stop:
+        raise ValueError(f"{name} must not be empty: START = STOP = {start!r}")
+    return start, stop

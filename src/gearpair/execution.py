@@ -189,15 +189,6 @@ class ThreadExecutor(SerialExecutor):
             return [fn(item) for item in items]
         return list(self._pool.map(fn, items))
 
-    def run_blocks(self, fn, n_blocks: int) -> None:
-        """Call ``fn(b)`` for b in range(n_blocks) on the threads; errors propagate."""
-        if self._pool is None:
-            for b in range(n_blocks):
-                fn(b)
-            return
-        for _ in self._pool.map(fn, range(n_blocks)):
-            pass
-
     def close(self) -> None:
         if self._pool is not None:
             self._pool.shutdown(wait=True, cancel_futures=True)

@@ -2,51 +2,63 @@
 
 from __future__ import annotations
 
-import functools
-import math
+from typing import NamedTuple
 
 import numpy as np
 
+from . import _validate
+from ._kernels.contract import COUNTER_NAMES, N_COUNTERS, REJECTED, STEPS
 from ._kernels.integrator import integrate_periods
-from ._validate import count, real
 from .model import GearPair
-from .results import STATUS_BY_CODE, Crossings, Trajectory
+from .options import WindowOptions, window_options
+from .results import Crossings, Status, Trajectory
+from .system import kernel_inputs
 
-__all__ = ["simulate", "IntegrationError"]
+__all__ = ["simulate", "IntegrationError", "Integration", "integrate"]
+
+_NO_SAMPLES = np.empty(0)
 
 
 class IntegrationError(RuntimeError):
     """Raised by ``simulate(..., check=True)`` when the integration did not reach its end."""
 
 
-def _tolerance(name: str, value) -> float:
-    return real(name, value, "finite and > 0", lambda x: x > 0.0)
+class Integration(NamedTuple):
+    """What one call of the compiled integrator returns (:func:`gearpair._kernels.integrator.integrate_periods`).
+
+    Times are elapsed from the start of the call; per-period arrays have one entry per period
+    (and one more for a tail).
+    """
+
+    status: Status
+    y_end: np.ndarray
+    strobe: np.ndarray
+    u_min: np.ndarray
+    u_max: np.ndarray
+    samples: np.ndarray
+    crossing_t: np.ndarray
+    crossing_boundary: np.ndarray
+    crossing_v: np.ndarray
+    stats: np.ndarray
+    h_last: float
+    elapsed: float
 
 
-@functools.lru_cache(maxsize=1024)
-def _kernel_inputs(model: GearPair) -> tuple[np.ndarray, np.ndarray]:
-    """The packed (par, harm) arrays the kernels take (cached: sweeps and Newton iterations
-    ask for the same model many times; the kernels never write to them)."""
-    par = np.array([model.zeta, model.omega, model.f0])
-    harm = np.ascontiguousarray(np.vstack(model.harmonics()))
-    return par, harm
+def integrate(model: GearPair, y0: np.ndarray, t0: float, n_periods: int, tail: float = 0.0, *, rtol: float,
+              atol: float, max_steps: int, h0: float = 0.0, t_eval=_NO_SAMPLES) -> Integration:
+    """``n_periods`` forcing periods and a ``tail`` of eq. 2 from state ``y0`` (u, v, and Φ row-major
+    when it has 6 entries) at forcing time ``t0``: the compiled kernel, its output named.
+
+    The arguments are not checked here: callers (simulate, shooting) have checked them.
+    """
+    par, harm = kernel_inputs(model)
+    out = integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps, h0, t_eval)
+    return Integration(Status.from_code(out[0]), *out[1:])
 
 
-def simulate(
-    model: GearPair,
-    u0: float = 0.0,
-    v0: float = 0.0,
-    *,
-    transient: int = 400,
-    periods: int = 64,
-    phase: float = 0.0,
-    samples_per_period: int = 64,
-    t_eval=None,
-    rtol: float = 1e-10,
-    atol: float = 1e-12,
-    max_steps: int | None = None,
-    check: bool = False,
-) -> Trajectory:
+def simulate(model: GearPair, u0: float = 0.0, v0: float = 0.0, *, window: WindowOptions | None = None,
+             samples_per_period: int = 64, t_eval=None, max_steps: int | None = None, check: bool = False,
+             **settings) -> Trajectory:
     """Integrate eq. 2 from (u, u') = (u0, v0) at t = 0, exactly switching at u = ±1.
 
     Parameters
@@ -54,19 +66,15 @@ def simulate(
     model : GearPair
     u0, v0 : float
         State at t = 0, the time origin of w(t) and f(t).
-    transient : int
-        Forcing periods T = 2π/Ω integrated and discarded before the window.
-    periods : int
-        Forcing periods in the sampled window (>= 1).
-    phase : float
-        Poincaré phase in radians, in [0, 2π): section points at Ωt = phase + 2πk.
+    window : WindowOptions, optional
+        Transient, sampled periods, Poincaré phase, tolerances; or give any of them as keywords
+        (``transient=400``, ``periods=64``, ``phase=0.0``, ``rtol=1e-10``, ``atol=1e-12``).
+        Poincaré points at Ωt = phase + 2πk, one per sampled period.
     samples_per_period : int
         Dense-output samples per forcing period over the window (0 for none).
     t_eval : array_like, optional
         Sorted times at which to sample instead, anywhere in [phase/Ω, t_end] (the transient
         included).
-    rtol, atol : float
-        Local error tolerances of the DOP853 steps (Hairer's norm).
     max_steps : int, optional
         Bound on attempted steps; default 10⁵ + 5000 per period.
     check : bool
@@ -79,96 +87,93 @@ def simulate(
         it integrated.
     """
     if not isinstance(model, GearPair):
-        raise TypeError(f"model must be a GearPair, got {type(model).__name__}")
-    u0 = real("u0", u0)
-    v0 = real("v0", v0)
-    transient = count("transient", transient, 0)
-    periods = count("periods", periods, 1)
-    samples_per_period = count("samples_per_period", samples_per_period, 0)
-    phase = real("phase", phase, "in [0, 2π)", lambda x: 0.0 <= x < 2.0 * math.pi)
-    rtol = _tolerance("rtol", rtol)
-    atol = _tolerance("atol", atol)
-    if rtol < 1e-14:
-        raise ValueError(f"rtol must be >= 1e-14 (double precision), got {rtol!r}")
-    total = transient + periods
-    max_steps = count("max_steps", 100_000 + 5000 * total if max_steps is None else max_steps, 1)
-
-    par, harm = _kernel_inputs(model)
+        raise _validate.KindError(f"model must be a GearPair, got {type(model).__name__}")
+    window = window_options(window, **settings)
+    y = np.array([_validate.real("u0", u0), _validate.real("v0", v0)])
+    samples_per_period = _validate.count("samples_per_period", samples_per_period, 0)
+    total = window.transient + window.periods
+    max_steps = _validate.count("max_steps", 100_000 + 5000 * total if max_steps is None else max_steps, 1)
     T = model.period
-    t_phase = phase / model.omega
-    y = np.array([u0, v0])
-    no_samples = np.empty(0)
-    stats = np.zeros(5, dtype=np.int64)
-    crossing_parts = []
+    t_phase = window.phase / model.omega
+    t_end = t_phase + total * T
+    if t_eval is None:
+        t_eval = window.transient * T + np.arange(samples_per_period * window.periods) * (T / max(samples_per_period, 1))
+    else:
+        t_eval = _checked_times(t_eval, t_phase, t_end) - t_phase
+
+    run = _Run(model, window, check)
     h = 0.0
     if t_phase > 0.0:
         # Reach the section phase first: every period after that starts on the section.
-        code, y, _, _, _, _, ct, cb, cv, st, h, reached = integrate_periods(
-            y, 0.0, 0, t_phase, par, harm, rtol, atol, max_steps, h, no_samples)
-        stats += st
-        crossing_parts.append((ct, cb, cv))
-        if code != 0:
-            return _failed(model, STATUS_BY_CODE[code], reached, y, crossing_parts, stats, transient,
-                           periods, phase, rtol, atol, check)
-    t_end = t_phase + total * T
-    if t_eval is None:
-        n_samples = samples_per_period * periods
-        t_eval = transient * T + np.arange(n_samples) * (T / max(samples_per_period, 1))
-    else:
-        t_eval = np.asarray(t_eval, dtype=float)
-        if t_eval.ndim != 1 or not np.all(np.isfinite(t_eval)) or np.any(np.diff(t_eval) < 0):
-            raise ValueError("t_eval must be a sorted 1-dimensional array of finite times")
-        if t_eval.size and (t_eval[0] < t_phase or t_eval[-1] > t_end * (1 + 1e-15)):
-            raise ValueError(f"t_eval must lie in [{t_phase:.6g}, {t_end:.6g}] (phase/Ω to the end), "
-                             f"got [{t_eval[0]:.6g}, {t_eval[-1]:.6g}]")
-        t_eval = t_eval - t_phase
-    code, y_end, strobe, u_min, u_max, samples, ct, cb, cv, st, h, reached = integrate_periods(
-        y, t_phase, total, 0.0, par, harm, rtol, atol, max_steps - int(stats[:2].sum()), h, t_eval)
-    stats += st
-    crossing_parts.append((ct + t_phase, cb, cv))
-    status = STATUS_BY_CODE[code]
-    if not status.ok:
-        return _failed(model, status, t_phase + reached, y_end, crossing_parts,
-                       stats, transient, periods, phase, rtol, atol, check)
-    if np.isnan(samples).any():
+        first = integrate(model, y, 0.0, 0, t_phase, rtol=window.rtol, atol=window.atol, max_steps=max_steps)
+        run.add(first, 0.0)
+        if not first.status.ok:
+            return run.failed(first.status, first.elapsed, first.y_end)
+        y, h = first.y_end, first.h_last
+    out = integrate(model, y, t_phase, total, rtol=window.rtol, atol=window.atol,
+                    max_steps=max_steps - run.attempted, h0=h, t_eval=t_eval)
+    run.add(out, t_phase)
+    if not out.status.ok:
+        return run.failed(out.status, t_phase + out.elapsed, out.y_end)
+    if np.isnan(out.samples).any():
         raise RuntimeError("internal error: a requested sample was not produced")
+    transient = window.transient
     return Trajectory(
         model=model,
         t=t_phase + t_eval,
-        u=samples[:, 0].copy(),
-        v=samples[:, 1].copy(),
+        u=out.samples[:, 0].copy(),
+        v=out.samples[:, 1].copy(),
         poincare_t=t_phase + T * np.arange(transient + 1, total + 1),
-        poincare=strobe[transient + 1:].copy(),
-        period_u_min=u_min[transient:].copy(),
-        period_u_max=u_max[transient:].copy(),
-        crossings=_crossings(crossing_parts),
+        poincare=out.strobe[transient + 1:].copy(),
+        period_u_min=out.u_min[transient:].copy(),
+        period_u_max=out.u_max[transient:].copy(),
+        crossings=run.crossings(),
         t_end=t_end,
-        y_end=y_end,
-        transient=transient,
-        periods=periods,
-        phase=phase,
-        rtol=rtol,
-        atol=atol,
-        stats=_stats(stats),
-        status=status,
+        y_end=out.y_end,
+        window=window,
+        stats=run.stats(),
+        status=out.status,
     )
 
 
-def _crossings(parts) -> Crossings:
-    t, b, v = (np.concatenate([p[i] for p in parts]) for i in range(3))
-    return Crossings(t, b.astype(np.int8), v)
+def _checked_times(t_eval, t_phase: float, t_end: float) -> np.ndarray:
+    t_eval = np.asarray(t_eval, dtype=float)
+    if t_eval.ndim != 1 or not np.all(np.isfinite(t_eval)) or np.any(np.diff(t_eval) < 0):
+        raise ValueError("t_eval must be a sorted 1-dimensional array of finite times")
+    if t_eval.size and (t_eval[0] < t_phase or t_eval[-1] > t_end * (1 + 1e-15)):
+        raise ValueError(f"t_eval must lie in [{t_phase:.6g}, {t_end:.6g}] (phase/Ω to the end), "
+                         f"got [{t_eval[0]:.6g}, {t_eval[-1]:.6g}]")
+    return t_eval
 
 
-def _stats(counters: np.ndarray) -> dict:
-    names = ("steps", "rejected", "rhs_evals", "crossings", "dense")
-    return {name: int(c) for name, c in zip(names, counters)}
+class _Run:
+    """What the kernel calls of one simulation have produced: crossings and counters."""
 
+    def __init__(self, model, window, check):
+        self.model, self.window, self.check = model, window, check
+        self.parts = []
+        self.counters = np.zeros(N_COUNTERS, dtype=np.int64)
 
-def _failed(model, status, t_end, y_end, parts, stats, transient, periods, phase, rtol, atol, check):
-    """A Trajectory for a run that stopped early: no window, but the state where it stopped."""
-    if check:
-        raise IntegrationError(f"{status.value} (at t = {t_end:.6g})")
-    empty = np.empty(0)
-    return Trajectory(model, empty, empty, empty, empty, np.empty((0, 2)), empty, empty,
-                      _crossings(parts), t_end, y_end, transient, periods, phase, rtol, atol,
-                      _stats(stats), status)
+    def add(self, out: Integration, t_start: float):
+        """Record a kernel call that began at time ``t_start``."""
+        self.parts.append((out.crossing_t + t_start, out.crossing_boundary, out.crossing_v))
+        self.counters += out.stats
+
+    @property
+    def attempted(self) -> int:
+        return int(self.counters[STEPS] + self.counters[REJECTED])
+
+    def crossings(self) -> Crossings:
+        t, b, v = (np.concatenate([p[i] for p in self.parts]) for i in range(3))
+        return Crossings(t, b.astype(np.int8), v)
+
+    def stats(self) -> dict:
+        return {name: int(c) for name, c in zip(COUNTER_NAMES, self.counters)}
+
+    def failed(self, status: Status, t_end: float, y_end) -> Trajectory:
+        """A Trajectory for a run that stopped early: no window, but the state where it stopped."""
+        if self.check:
+            raise IntegrationError(f"{status.value} (at t = {t_end:.6g})")
+        empty = np.empty(0)
+        return Trajectory(self.model, empty, empty, empty, empty, np.empty((0, 2)), empty, empty,
+                          self.crossings(), t_end, y_end, self.window, self.stats(), status)

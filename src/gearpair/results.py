@@ -1,45 +1,24 @@
 """Frozen result types. They hold data only: saving lives in :mod:`gearpair.io`, plots in
-:mod:`gearpair.plotting`, and both take these objects as they are."""
+:mod:`gearpair.plotting`, and both take these objects as they are.
+
+Motion types are :class:`MotionType` (None where not periodic), statuses :class:`Status`,
+periods ``int`` (None where not periodic) for one motion and int arrays with 0 for many
+(:mod:`gearpair.encoding`); each result made from windows carries its :class:`WindowOptions`.
+"""
 
 from __future__ import annotations
 
-import enum
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from .encoding import MotionType, Status
 from .model import GearPair
+from .options import WindowOptions
 
-
-class Status(enum.Enum):
-    """How an integration ended; the value is the message shown to the user."""
-
-    SUCCESS = "integration reached the final time"
-    MAX_STEPS = "stopped: the maximum number of steps was reached before the final time (raise max_steps)"
-    STEP_TOO_SMALL = "stopped: the step size fell below 1e-14 of the forcing period"
-    NOT_FINITE = "stopped: the state became infinite or NaN"
-    CHATTERING = "stopped: more than 8 crossings of u = ±1 at one instant (chattering)"
-
-    @property
-    def ok(self) -> bool:
-        return self is Status.SUCCESS
-
-
-# Kernel status codes, in the order of gearpair._kernels.integrator.
-STATUS_BY_CODE = (Status.SUCCESS, Status.MAX_STEPS, Status.STEP_TOO_SMALL,
-                  Status.NOT_FINITE, Status.CHATTERING)
-
-
-class MotionType(enum.Enum):
-    """The paper's classification of steady motions (sect. 3) by where u goes."""
-
-    I = "I"  # noqa: E741 - the paper's name: stays in contact, no impacts
-    II = "II"  # single-sided impacts
-    III = "III"  # double-sided impacts
-    IV = "IV"  # never touches: |u| < 1 throughout
-
-    def __str__(self) -> str:
-        return self.value
+__all__ = ["MotionType", "Status", "Crossings", "Trajectory", "SteadyState", "PeriodicOrbit", "SpecialPoint",
+           "Branch", "ResponseDiagram", "LyapunovExponents", "BifurcationDiagram", "Attractor",
+           "BasinsOfAttraction", "ParameterMap", "is_stable", "NEUTRAL_TOL"]
 
 
 @dataclass(frozen=True)
@@ -90,11 +69,8 @@ class Trajectory:
     t_end : float
     y_end : ndarray
         Final time and state (u, u').
-    transient, periods : int
-        Forcing periods integrated before and during the window.
-    phase : float
-        Poincaré phase Ωt mod 2π of the section, in radians.
-    rtol, atol : float
+    window : WindowOptions
+        Transient, sampled periods, section phase, tolerances and classification settings.
     stats : dict
         steps, rejected, rhs_evals, crossings, dense (continuous extensions built).
     status : Status
@@ -111,11 +87,7 @@ class Trajectory:
     crossings: Crossings
     t_end: float
     y_end: np.ndarray
-    transient: int
-    periods: int
-    phase: float
-    rtol: float
-    atol: float
+    window: WindowOptions
     stats: dict = field(default_factory=dict)
     status: Status = Status.SUCCESS
 
@@ -146,7 +118,8 @@ class SteadyState:
         max_k |P_{k+n} - P_k| for the reported period, or for the best candidate n when not
         periodic: how far the window is from settled.
     best_period : int
-        The candidate n with the smallest deviation.
+        The period, or the candidate n with the smallest deviation (when the window is still
+        converging onto a lower period, that period).
     tol : float
         Absolute tolerance the periodicity was judged with.
     """
@@ -364,9 +337,8 @@ class LyapunovExponents:
     blocks : int
     u0, v0 : float
         Initial state on the section.
-    phase : float
-    transient, periods : int
-    rtol, atol : float
+    window : WindowOptions
+        Transient, periods averaged over, section phase (where Φ is re-orthonormalized), tolerances.
     final_state : ndarray, shape (2,)
     poincare : ndarray, shape (periods, 2)
     status : Status
@@ -379,11 +351,7 @@ class LyapunovExponents:
     blocks: int
     u0: float
     v0: float
-    phase: float
-    transient: int
-    periods: int
-    rtol: float
-    atol: float
+    window: WindowOptions
     final_state: np.ndarray
     poincare: np.ndarray
     status: Status = Status.SUCCESS
@@ -426,9 +394,11 @@ class BifurcationDiagram:
     status : tuple of Status
     lyapunov, lyapunov_error : ndarray, shape (N, 2), or None
         Exponents (λ1 >= λ2) along the window and their convergence estimates, if asked.
-    u0, v0, phase : float
-    transient, periods : int
-    rtol, atol, tol : float
+    u0, v0 : float
+        Initial state of the first value, on the section.
+    first_transient : int
+        Transient of the first value (the others: ``window.transient``).
+    window : WindowOptions
     message : str
         Why the sweep ended.
     """
@@ -448,12 +418,8 @@ class BifurcationDiagram:
     lyapunov_error: np.ndarray | None
     u0: float
     v0: float
-    phase: float
-    transient: int
-    periods: int
-    rtol: float
-    atol: float
-    tol: float
+    first_transient: int
+    window: WindowOptions
     message: str = ""
 
     def __len__(self) -> int:
@@ -462,6 +428,21 @@ class BifurcationDiagram:
     @property
     def periodic(self) -> np.ndarray:
         return self.period > 0
+
+    def changes(self) -> list[dict]:
+        """Where the period changes along the sweep: one entry per change between neighbours.
+
+        Each entry has ``between`` (the two parameter values), ``from`` and ``to`` (period n,
+        or None for not periodic). The boundary lies between the two values, to within the
+        sweep's step.
+        """
+        out = []
+        p = self.period
+        for i in range(1, len(self)):
+            if p[i] != p[i - 1]:
+                out.append({"between": (float(self.values[i - 1]), float(self.values[i])),
+                            "from": int(p[i - 1]) or None, "to": int(p[i]) or None})
+        return out
 
 
 @dataclass(frozen=True)
@@ -501,10 +482,10 @@ class BasinsOfAttraction:
     labels : ndarray of int, shape (len(u0), len(v0))
         Attractor label per initial state (``-1``: the integration failed).
     attractors : tuple of Attractor
-    period, types : per grid point, as in `BifurcationDiagram` (types as strings, "" if none)
-    phase : float
-    transient, periods : int
-    rtol, atol, tol : float
+    period : ndarray of int, shape (len(u0), len(v0))
+        n per grid point, 0 where not periodic.
+    types : ndarray of MotionType or None, same shape
+    window : WindowOptions
     """
 
     model: GearPair
@@ -514,12 +495,7 @@ class BasinsOfAttraction:
     attractors: tuple
     period: np.ndarray
     types: np.ndarray
-    phase: float
-    transient: int
-    periods: int
-    rtol: float
-    atol: float
-    tol: float
+    window: WindowOptions
 
 
 @dataclass(frozen=True)
@@ -536,18 +512,15 @@ class ParameterMap:
         The axes' values.
     period : ndarray of int, shape (n1, n2)
         0 where not periodic to ``tol``.
-    types : ndarray of str
-        "I".."IV", "" where not periodic.
+    types : ndarray of MotionType or None
     u_max, u_min : ndarray
     lyapunov : ndarray or None
         λ1 per grid point, if computed.
     lyapunov_error : ndarray or None
-    status : ndarray of int
-        Kernel status code per point (0: success).
-    u0, v0, phase : float
+    status : ndarray of Status
+    u0, v0 : float
         Initial state of every point (on the section).
-    transient, periods : int
-    rtol, atol, tol : float
+    window : WindowOptions
     """
 
     model: GearPair
@@ -562,9 +535,4 @@ class ParameterMap:
     status: np.ndarray
     u0: float
     v0: float
-    phase: float
-    transient: int
-    periods: int
-    rtol: float
-    atol: float
-    tol: float
+    window: WindowOptions

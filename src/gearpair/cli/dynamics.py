@@ -7,9 +7,8 @@ from __future__ import annotations
 
 import sys
 
-from .options import PAPER_FLAGS, UsageError, add_model_options, model_from_args
-
-PARAMETERS = ("omega", "zeta", "f0", "eps", "mu", "f1", "theta")
+from ..parameters import PARAMETERS
+from .options import PAPER_FLAGS, UsageError, add_model_options, model_from_args, window_from_args
 
 
 def _add_window_options(parser, transient: int, periods: int, u0: bool = True, classify: bool = True) -> None:
@@ -131,16 +130,21 @@ def _model(args, swept=()):
     return model
 
 
-def _check_outputs(args, suffixes):
-    from ..dynamics.documents import check_store_path
-    from ..plotting import check_plot_path
+def _check_outputs(args, kind):
+    """The --out and --plot files, checked before anything is computed or created; ``kind`` names
+    the formats of gearpair.io.files (DIAGRAM, GRID)."""
+    from ..io import files
+    from ..plotting.common import check_plot_path
 
     if args.out is not None:
-        check_store_path(args.out, suffixes)
+        files.check_output(args.out, getattr(files, f"{kind}_SUFFIXES"))
     if args.plot is not None:
         check_plot_path(args.plot)
-    if getattr(args, "resume", False) and args.out is None:
-        raise UsageError("gearpair: --resume needs --out STORE.zarr (the store to continue)")
+    if getattr(args, "resume", False):
+        if args.out is None:
+            raise UsageError("gearpair: --resume needs --out STORE.zarr (the store to continue)")
+        if not args.out.lower().endswith(".zarr"):
+            raise UsageError(f"gearpair: --resume needs a .zarr store, got --out {args.out}")
 
 
 def _progress(args, total, label):
@@ -155,6 +159,15 @@ def _executor(args):
     return executor(workers=args.workers, scheduler=args.scheduler)
 
 
+def _check_execution(args):
+    from .. import _validate
+
+    if args.workers is not None:
+        _validate.count("--workers", args.workers, 1)
+    if args.chunk_size is not None:
+        _validate.count("--chunk-size", args.chunk_size, 1)
+
+
 def _done(lines, args) -> None:
     lines += [f"wrote {path}" for path in (args.out, args.plot) if path is not None]
     if not args.json:
@@ -167,35 +180,36 @@ def _done(lines, args) -> None:
 def run_bifurcation(args) -> int:
     import json
 
-    from ..dynamics.bifurcation import bifurcation_diagram, cascade, sweep_values
-    from ..dynamics.documents import bifurcation_document, save_diagram
+    from ..dynamics.bifurcation import bifurcation_diagram, sweep_values
+    from ..dynamics.lyapunov import check_blocks
+    from ..io import bifurcation_document, save_diagram
 
-    _check_outputs(args, (".csv", ".nc", ".zarr"))
     model = _model(args, (args.param,))
+    window = window_from_args(args).classifying()
     values = sweep_values(*args.range, args.points, name="--points")
+    if args.lyapunov:
+        check_blocks(args.blocks, window.periods)
+    _check_outputs(args, "DIAGRAM")
     zarr_out = args.out is not None and args.out.lower().endswith(".zarr")
-    if args.resume and not zarr_out:
-        raise UsageError(f"gearpair: --resume needs a .zarr store, got --out {args.out}")
     with _progress(args, len(values), "bifurcation") as bar:
         diagram = bifurcation_diagram(
-            model, args.param, values, u0=args.u0, v0=args.v0, transient=args.transient, periods=args.periods,
-            first_transient=args.first_transient, phase=args.phase, rtol=args.rtol, atol=args.atol,
-            tol=args.tol, max_period=args.max_period, lyapunov=args.lyapunov, blocks=args.blocks,
-            progress=bar.update, store=args.out if zarr_out else None, resume=args.resume)
+            model, args.param, values, u0=args.u0, v0=args.v0, window=window, first_transient=args.first_transient,
+            lyapunov=args.lyapunov, blocks=args.blocks, progress=bar.update, store=args.out if zarr_out else None,
+            resume=args.resume)
     if args.json:
         print(json.dumps(bifurcation_document(diagram), indent=1))
     complete = all(s.ok for s in diagram.status)
     if args.out is not None and not zarr_out:
         save_diagram(diagram, args.out)
     if args.plot is not None:
-        from ..plotting_dynamics import plot_bifurcation
+        from ..plotting import plot_bifurcation
 
         plot_bifurcation(diagram, args.plot)
     if not complete:
         print(f"gearpair: {diagram.message}", file=sys.stderr)
         return 1
     lines = [diagram.message]
-    for c in cascade(diagram):
+    for c in diagram.changes():
         a, b = c["between"]
         lines.append(f"  {args.param} between {a:.10g} and {b:.10g}: period {c['from'] or 'none'} -> "
                      f"{c['to'] or 'none (not periodic)'}")
@@ -206,13 +220,14 @@ def run_bifurcation(args) -> int:
 def run_lyapunov(args) -> int:
     import json
 
-    from ..dynamics.documents import lyapunov_document, save_lyapunov
-    from ..dynamics.lyapunov import lyapunov_exponents
+    from ..dynamics.lyapunov import check_blocks, lyapunov_exponents
+    from ..io import lyapunov_document, save_lyapunov
 
-    _check_outputs(args, (".csv", ".nc", ".zarr"))
     model = _model(args)
-    result = lyapunov_exponents(model, args.u0, args.v0, transient=args.transient, periods=args.periods,
-                                phase=args.phase, blocks=args.blocks, rtol=args.rtol, atol=args.atol)
+    window = window_from_args(args).classifying()
+    check_blocks(args.blocks, window.periods)
+    _check_outputs(args, "DIAGRAM")
+    result = lyapunov_exponents(model, args.u0, args.v0, window=window, blocks=args.blocks)
     if args.json:
         print(json.dumps(lyapunov_document(result), indent=1))
     if not result.status.ok:
@@ -221,7 +236,7 @@ def run_lyapunov(args) -> int:
     if args.out is not None:
         save_lyapunov(result, args.out)
     if args.plot is not None:
-        from ..plotting_dynamics import plot_lyapunov
+        from ..plotting import plot_lyapunov
 
         plot_lyapunov(result, args.plot)
     (l1, l2), (e1, e2) = result.exponents, result.error
@@ -234,26 +249,28 @@ def run_basins(args) -> int:
     import json
 
     from ..dynamics.basins import basins_of_attraction
-    from ..dynamics.documents import basins_document
+    from ..dynamics.bifurcation import sweep_values
+    from ..io import basins_document
 
-    _check_outputs(args, (".zarr", ".nc"))
     model = _model(args)
-    ex = _executor(args)
-    with ex:
+    window = window_from_args(args).classifying()
+    sweep_values(*args.u_range, args.points[0], name="--points NU")
+    sweep_values(*args.v_range, args.points[1], name="--points NV")
+    _check_execution(args)
+    _check_outputs(args, "GRID")
+    with _executor(args) as ex:
         basins = basins_of_attraction(
-            model, args.u_range, args.v_range, args.points, phase=args.phase, transient=args.transient,
-            periods=args.periods, rtol=args.rtol, atol=args.atol, tol=args.tol, max_period=args.max_period,
-            executor=ex, store=args.out, resume=args.resume, chunk_size=args.chunk_size,
-            progress=not args.no_progress)
+            model, args.u_range, args.v_range, args.points, window=window, executor=ex, store=args.out,
+            resume=args.resume, chunk_size=args.chunk_size, progress=not args.no_progress)
     if args.json:
         print(json.dumps(basins_document(basins), indent=1))
     if args.plot is not None:
-        from ..plotting_dynamics import plot_basins
+        from ..plotting import plot_basins
 
         plot_basins(basins, args.plot)
     lines = [f"{len(basins.attractors)} attractor(s) on a {len(basins.u0)} x {len(basins.v0)} grid:"]
     for a in basins.attractors:
-        what = f"period {a.period}, type {a.type.value}" if a.period else "not periodic"
+        what = f"period {a.period}, type {a.type}" if a.period else "not periodic"
         lines.append(f"  {a.label}: {what}, u in [{a.u_min:.4g}, {a.u_max:.4g}]: {100 * a.fraction:.2f} %")
     _done(lines, args)
     return 0
@@ -265,29 +282,35 @@ def run_map(args) -> int:
     import numpy as np
 
     from ..dynamics.bifurcation import sweep_values
-    from ..dynamics.documents import map_document
+    from ..dynamics.lyapunov import check_blocks
     from ..dynamics.maps import parameter_map
+    from ..io import map_document
+    from ..system import check_parameter
 
-    _check_outputs(args, (".zarr", ".nc"))
     if args.x_param == args.y_param:
         raise UsageError(f"gearpair: --x-param and --y-param must differ, got {args.x_param} twice")
     model = _model(args, (args.x_param, args.y_param))
+    for name in (args.x_param, args.y_param):
+        check_parameter(model, name)
+    window = window_from_args(args).classifying()
     xs = sweep_values(*args.x_range, args.x_points, name="--x-points")
     ys = sweep_values(*args.y_range, args.y_points, name="--y-points")
-    ex = _executor(args)
-    with ex:
+    if not args.no_lyapunov:
+        check_blocks(8, window.periods)
+    _check_execution(args)
+    _check_outputs(args, "GRID")
+    with _executor(args) as ex:
         pmap = parameter_map(
-            model, (args.x_param, xs), (args.y_param, ys), u0=args.u0, v0=args.v0, phase=args.phase,
-            transient=args.transient, periods=args.periods, rtol=args.rtol, atol=args.atol, tol=args.tol,
-            max_period=args.max_period, lyapunov=not args.no_lyapunov, executor=ex, store=args.out,
-            resume=args.resume, chunk_size=args.chunk_size, progress=not args.no_progress)
+            model, (args.x_param, xs), (args.y_param, ys), u0=args.u0, v0=args.v0, window=window,
+            lyapunov=not args.no_lyapunov, executor=ex, store=args.out, resume=args.resume,
+            chunk_size=args.chunk_size, progress=not args.no_progress)
+    doc = map_document(pmap)
     if args.json:
-        print(json.dumps(map_document(pmap), indent=1))
+        print(json.dumps(doc, indent=1))
     if args.plot is not None:
-        from ..plotting_dynamics import plot_map
+        from ..plotting import plot_map
 
         plot_map(pmap, args.plot)
-    doc = map_document(pmap)
     lines = [f"{pmap.period.size} points: " + ", ".join(
         f"{'period ' + k if k != 'not_periodic' else 'not periodic'} {100 * v:.1f} %"
         for k, v in doc["period_fractions"].items())]

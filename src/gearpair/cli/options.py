@@ -6,7 +6,8 @@ import argparse
 
 # Model parameters in the paper's form (eq. 4) and the simulate options, by flag.
 PAPER_FLAGS = ("eps", "mu", "zeta", "f0", "f1", "theta", "omega")
-SIMULATE_FLAGS = ("u0", "v0", "transient", "periods", "phase", "samples_per_period", "rtol", "atol", "max_steps")
+# simulate's own flags; the window settings (transient ... max_period) come by window_from_args.
+SIMULATE_FLAGS = ("u0", "v0", "samples_per_period", "max_steps")
 # Keys of a config file's [simulate] table that the simulate() keyword spells differently.
 _CONFIG_ALIASES = {"poincare_phase": "phase"}
 
@@ -46,8 +47,9 @@ def add_integration_options(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--rtol", type=float, help="relative tolerance (default 1e-10)")
     group.add_argument("--atol", type=float, help="absolute tolerance (default 1e-12)")
     group.add_argument("--max-steps", type=int, help="bound on attempted steps")
-    group.add_argument("--tol", type=float, default=1e-6,
+    group.add_argument("--tol", type=float,
                        help="relative tolerance for calling the Poincaré sequence periodic (default 1e-6)")
+    group.add_argument("--max-period", type=int, help="largest period n looked for (default 32)")
 
 
 def add_output_options(parser: argparse.ArgumentParser) -> None:
@@ -55,6 +57,16 @@ def add_output_options(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--json", action="store_true", help="print a JSON document on stdout")
     group.add_argument("--out", metavar="FILE", help="data file: .csv or .nc (NetCDF)")
     group.add_argument("--plot", metavar="FILE", help="figure: .png, .pdf or .svg")
+
+
+def window_from_args(args, settings=None):
+    """The validated window settings of a command: its --transient ... --max-period flags (those
+    it has), over ``settings`` (e.g. a config file's), over the defaults of WindowOptions."""
+    from ..options import FIELDS, WindowOptions
+
+    given = dict(settings or {})
+    given |= {k: getattr(args, k) for k in FIELDS if getattr(args, k, None) is not None}
+    return WindowOptions(**given)
 
 
 def model_from_args(args):

@@ -53,6 +53,7 @@ def register(sub) -> None:
 
 
 def run_orbit(args) -> int:
+    from .. import _validate
     from ..io import orbit_document
     from ..periodic.shooting import find_orbit
 
@@ -60,6 +61,11 @@ def run_orbit(args) -> int:
     if (args.u0 is None) != (args.v0 is None):
         raise UsageError("gearpair: give both --u0 and --v0, or neither")
     period = args.period
+    if period is not None:
+        _validate.count("--period", period, 1, 64)
+    _validate.phase("--phase", args.phase)
+    _validate.positive("--tol", args.tol)
+    _validate.count("--max-iter", args.max_iter, 1)
     if args.u0 is None:
         from ..integrate import simulate
         from ..steady import steady_state
@@ -98,15 +104,25 @@ def _range(args):
 
 
 def run_response(args) -> int:
-    from ..io import check_data_path, response_document, save_response
-    from ..plotting import check_plot_path
+    from .. import _validate
+    from ..io import files, response_document, save_response
+    from ..plotting.common import check_plot_path
+    from ..system import check_parameter
 
-    if args.out is not None:
-        check_data_path(args.out)
-    if args.plot is not None:
-        check_plot_path(args.plot)
     parameter, (start, stop) = _range(args)
     model, _ = model_from_args(args)
+    check_parameter(model, parameter)
+    _validate.interval("--range", start, stop)
+    _validate.count("--sweep-points", args.sweep_points, 2)
+    _validate.count("--max-period", args.max_period, 1, 64)
+    if args.method != "exact" and parameter != "omega":
+        raise UsageError(f"gearpair: --method {args.method} sweeps omega only")
+    if args.method == "duffing" and args.alpha is None:
+        raise UsageError("gearpair: --method duffing needs --alpha (the cubic coefficient of eq. 26)")
+    if args.out is not None:
+        files.check_output(args.out, files.RESPONSE_SUFFIXES)
+    if args.plot is not None:
+        check_plot_path(args.plot)
     status = 0
     if args.method == "exact":
         from ..periodic.response import response_diagram
@@ -114,12 +130,8 @@ def run_response(args) -> int:
         diagram = response_diagram(model, start, stop, parameter=parameter, sweep_points=args.sweep_points,
                                    max_period=args.max_period, progress=_progress())
     else:
-        if parameter != "omega":
-            raise UsageError(f"gearpair: --method {args.method} sweeps omega only")
-        try:
-            from ..periodic import analytic
-        except ImportError as exc:
-            raise UsageError(f"gearpair: --method {args.method} is not available in this version") from exc
+        from ..periodic import analytic
+
         diagram = analytic.response(model, args.method, start, stop, alpha=args.alpha)
     if diagram.message.startswith("interrupted"):
         print(f"gearpair: {diagram.message}", file=sys.stderr)

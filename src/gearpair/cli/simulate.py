@@ -5,7 +5,7 @@ from __future__ import annotations
 import sys
 
 from .options import (SIMULATE_FLAGS, UsageError, add_integration_options, add_model_options,
-                      add_output_options, model_from_args)
+                      add_output_options, model_from_args, window_from_args)
 
 
 def register(sub) -> None:
@@ -24,23 +24,29 @@ def register(sub) -> None:
 def run(args) -> int:
     import json
 
+    from .. import _validate
     from ..integrate import simulate
-    from ..io import check_data_path, save_trajectory, simulation_document
-    from ..plotting import check_plot_path
+    from ..io import files, save_trajectory, simulation_document
+    from ..plotting.common import check_plot_path
     from ..steady import steady_state
 
-    if args.out is not None:
-        check_data_path(args.out)
-    if args.plot is not None:
-        check_plot_path(args.plot)
     model, options = model_from_args(args)
     options.update({k: getattr(args, k) for k in SIMULATE_FLAGS if getattr(args, k) is not None})
-    if args.plot is not None and options.get("samples_per_period", 1) == 0:
+    u0 = _validate.real("--u0", options.pop("u0", 0.0))
+    v0 = _validate.real("--v0", options.pop("v0", 0.0))
+    samples = _validate.count("--samples-per-period", options.pop("samples_per_period", 64), 0)
+    max_steps = options.pop("max_steps", None)
+    if max_steps is not None:
+        _validate.count("--max-steps", max_steps, 1)
+    window = window_from_args(args, options)
+    if args.plot is not None and samples == 0:
         raise UsageError("gearpair: --plot needs --samples-per-period >= 1")
-    u0 = options.pop("u0", 0.0)
-    v0 = options.pop("v0", 0.0)
-    trajectory = simulate(model, u0, v0, **options)
-    steady = steady_state(trajectory, tol=args.tol) if trajectory.status.ok else None
+    if args.out is not None:
+        files.check_output(args.out, files.TRAJECTORY_SUFFIXES)
+    if args.plot is not None:
+        check_plot_path(args.plot)
+    trajectory = simulate(model, u0, v0, window=window, samples_per_period=samples, max_steps=max_steps)
+    steady = steady_state(trajectory) if trajectory.status.ok else None
     if not trajectory.status.ok:
         if args.json:
             print(json.dumps(simulation_document(trajectory, steady), indent=1))
@@ -64,7 +70,7 @@ def _summary(trajectory, steady, args) -> str:
     if steady.periodic:
         what = f"period-{steady.period} motion of type {steady.type.value}"
     else:
-        what = (f"not periodic to tol within {trajectory.periods} periods "
+        what = (f"not periodic to tol within {trajectory.window.periods} periods "
                 f"(closest: n = {steady.best_period}, deviation {steady.deviation:.2e})")
     lines = [
         f"Ω = {m.omega:.6g}, ζ = {m.zeta:.6g}, f0 = {m.f0:.6g}: {what}",

@@ -17,12 +17,10 @@ from .._lazy import lazy_exports
 
 _EXPORTS = {
     "StroboscopicMap": "stroboscopic",
-    "classify_window": "stroboscopic",
-    "vary": "stroboscopic",
+    "Window": "stroboscopic",
     "bifurcation_diagram": "bifurcation",
     "bifurcation_diagrams": "bifurcation",
     "sweep_values": "bifurcation",
-    "cascade": "bifurcation",
     "lyapunov_exponents": "lyapunov",
     "basins_of_attraction": "basins",
     "identify_attractors": "basins",
@@ -32,6 +30,7 @@ _EXPORTS = {
     "transient_lifetime": "transients",
     "run_grid": "grid",
     "GridJob": "grid",
+    "ChunkSettings": "grid",
 }
 
 __all__ = sorted(_EXPORTS)

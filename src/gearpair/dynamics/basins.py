@@ -12,11 +12,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..results import Attractor, BasinsOfAttraction, MotionType
+from .. import _validate
+from ..encoding import model_attributes, type_from_code, types_from_codes
+from ..options import WindowOptions, window_options
+from ..results import Attractor, BasinsOfAttraction
 from .bifurcation import sweep_values
-from .grid import GridJob, run_grid
-from .stroboscopic import StroboscopicMap, _count, _real
-from .documents import TYPE_NAMES, model_attributes
+from .grid import ChunkSettings, GridJob, run_grid
+from .stroboscopic import StroboscopicMap
 
 __all__ = ["basins_of_attraction", "identify_attractors"]
 
@@ -76,17 +78,16 @@ def identify_attractors(period, type_code, status, poincare, u_min, u_max, *, ma
         n, code, i, pts = groups[g]
         members = raw == g
         attractors.append(Attractor(
-            label=label, period=n or None, type=MotionType(TYPE_NAMES[code]) if code else None,
+            label=label, period=n or None, type=type_from_code(code),
             points=np.array(pts), fraction=float(counts[g] / N),
             u_max=float(np.median(u_max[members])), u_min=float(np.median(u_min[members]))))
     return labels, tuple(attractors)
 
 
 def basins_of_attraction(model, u_range=(-3.0, 3.0), v_range=(-1.5, 1.5), points=(100, 100), *,
-                         phase: float = 0.0, transient: int = 400, periods: int = 32, rtol: float = 1e-10,
-                         atol: float = 1e-12, tol: float = 1e-6, max_period: int = 16,
-                         match_tol: float = 1e-3, executor=None, store=None, resume: bool = False,
-                         chunk_size: int | None = None, progress: bool = True, on_chunk=None) -> BasinsOfAttraction:
+                         window: WindowOptions | None = None, match_tol: float = 1e-3, executor=None, store=None,
+                         resume: bool = False, chunk_size: int | None = None, progress: bool = True, on_chunk=None,
+                         **settings) -> BasinsOfAttraction:
     """Which attractor each initial state of a (u0, u0') grid on the section reaches.
 
     Parameters
@@ -96,12 +97,9 @@ def basins_of_attraction(model, u_range=(-3.0, 3.0), v_range=(-1.5, 1.5), points
         First and last initial u and u' (both included).
     points : (int, int)
         Grid points along u and u' (each >= 1).
-    phase : float
-        Section phase φ: the initial states are given at Ωt ≡ φ.
-    transient, periods : int
-        Window of each initial state (periods >= 2).
-    rtol, atol, tol, max_period
-        As in :func:`bifurcation_diagram`.
+    window : WindowOptions, optional
+        The window of each initial state (default transient 400, periods 32, max_period 16),
+        given at Ωt ≡ ``phase``; or any of its settings as keywords.
     match_tol : float
         See :func:`identify_attractors`.
     executor : optional
@@ -111,23 +109,21 @@ def basins_of_attraction(model, u_range=(-3.0, 3.0), v_range=(-1.5, 1.5), points
     """
     from ..execution import executor as make_executor
 
-    if len(points) != 2:
+    window = window_options(window, dict(transient=400, periods=32, max_period=16), **settings).classifying()
+    if isinstance(points, (str, bytes)) or not hasattr(points, "__len__") or len(points) != 2:
         raise ValueError(f"points must be two counts (along u and u'), got {points!r}")
     us = sweep_values(u_range[0], u_range[1], points[0], name="points along u")
     vs = sweep_values(v_range[0], v_range[1], points[1], name="points along u'")
-    transient = _count("transient", transient, 0)
-    periods = _count("periods", periods, 2)
-    max_period = _count("max_period", max_period, 1)
-    tol = _real("tol", tol, "finite and > 0", lambda x: x > 0.0)
-    smap = StroboscopicMap(model, phase=phase, rtol=rtol, atol=atol)
+    match_tol = _validate.positive("match_tol", match_tol)
+    smap = StroboscopicMap(model, window)
     U, V = np.meshgrid(us, vs, indexing="ij")
     N = U.size
     job = GridJob(
         dims=(("u0", us), ("v0", vs)), Y0=np.column_stack([U.ravel(), V.ravel()]),
-        PAR=np.tile(smap.par, (N, 1)), HARM=np.tile(smap.harm, (N, 1, 1)), transient=transient,
-        periods=periods, phase=smap.phase, rtol=smap.rtol, atol=smap.atol,
-        max_steps=smap.max_steps(transient + periods), variational=False, tol=tol, max_period=max_period,
-        keep=periods, blocks=0, attrs=model_attributes(model) | {"job": "basins"})
+        PAR=np.tile(smap.par, (N, 1)), HARM=np.tile(smap.harm, (N, 1, 1)),
+        settings=ChunkSettings(window, smap.max_steps(window.transient + window.periods), variational=False,
+                               keep=window.periods, blocks=0),
+        attrs=model_attributes(model) | {"job": "basins"})
     ex = executor if executor is not None else make_executor()
     try:
         ds = run_grid(job, ex, store=store, resume=resume, chunk_size=chunk_size, progress=progress,
@@ -135,12 +131,11 @@ def basins_of_attraction(model, u_range=(-3.0, 3.0), v_range=(-1.5, 1.5), points
     finally:
         if executor is None:
             ex.close()
-    P = np.stack([ds["poincare_u"].values, ds["poincare_v"].values], axis=-1).reshape(N, periods, 2)
+    P = np.stack([ds["poincare_u"].values, ds["poincare_v"].values], axis=-1).reshape(N, window.periods, 2)
     labels, attractors = identify_attractors(
         ds["period"].values.ravel().astype(np.int64), ds["type"].values.ravel().astype(np.int64),
         ds["status"].values.ravel().astype(np.int64), P, ds["u_min"].values.ravel(), ds["u_max"].values.ravel(),
         match_tol=match_tol)
-    types = np.array(TYPE_NAMES, dtype=object)[ds["type"].values.astype(np.int64)]
     return BasinsOfAttraction(model=model, u0=us, v0=vs, labels=labels.reshape(U.shape), attractors=attractors,
-                              period=ds["period"].values.astype(np.int64), types=types, phase=smap.phase,
-                              transient=transient, periods=periods, rtol=smap.rtol, atol=smap.atol, tol=tol)
+                              period=ds["period"].values.astype(np.int64), types=types_from_codes(ds["type"].values),
+                              window=window)

@@ -14,10 +14,12 @@ import math
 
 import numpy as np
 
+from .. import _validate
+from ..options import WindowOptions, window_options
 from ..results import LyapunovExponents
-from .stroboscopic import StroboscopicMap, _count, _real
+from .stroboscopic import StroboscopicMap
 
-__all__ = ["lyapunov_exponents", "exponents_from_logs"]
+__all__ = ["lyapunov_exponents", "exponents_from_logs", "check_blocks"]
 
 
 def exponents_from_logs(logs: np.ndarray, period: float, blocks: int = 8) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -52,9 +54,8 @@ def exponents_from_logs(logs: np.ndarray, period: float, blocks: int = 8) -> tup
     return exponents[order], error[order], history[:, order]
 
 
-def lyapunov_exponents(model, u0: float = 0.0, v0: float = 0.0, *, transient: int = 600,
-                       periods: int = 2000, phase: float = 0.0, blocks: int = 8, rtol: float = 1e-10,
-                       atol: float = 1e-12) -> LyapunovExponents:
+def lyapunov_exponents(model, u0: float = 0.0, v0: float = 0.0, *, window: WindowOptions | None = None,
+                       blocks: int = 8, **settings) -> LyapunovExponents:
     """Both Lyapunov exponents of the attractor reached from (u0, v0).
 
     Parameters
@@ -62,37 +63,34 @@ def lyapunov_exponents(model, u0: float = 0.0, v0: float = 0.0, *, transient: in
     model : GearPair
     u0, v0 : float
         Initial state on the section Ωt ≡ ``phase`` (with phase 0: at t = 0).
-    transient : int
-        Forcing periods integrated first, without the variational equations.
-    periods : int
-        Forcing periods over which the exponents are averaged (>= 2).
-    phase : float
-        Section phase in [0, 2π) where Φ is re-orthonormalized.
+    window : WindowOptions, optional
+        ``transient`` periods integrated first, without the variational equations (default
+        600); ``periods`` over which the exponents are averaged (default 2000, >= 2);
+        ``phase`` of the section where Φ is re-orthonormalized; the tolerances, in whose error
+        control the variational components take part. Or any of them as keywords.
     blocks : int
         Number of blocks for the convergence estimate (2 <= blocks <= periods).
-    rtol, atol : float
-        Integrator tolerances; the variational components take part in the error control.
 
     Returns
     -------
     LyapunovExponents
         With ``status`` not successful (and NaN exponents) when the integration stopped.
     """
-    transient = _count("transient", transient, 0)
-    periods = _count("periods", periods, 2)
-    blocks = _count("blocks", blocks, 2)
-    if blocks > periods:
-        raise ValueError(f"blocks must be <= periods ({periods}), got {blocks}")
-    u0 = _real("u0", u0)
-    v0 = _real("v0", v0)
-    smap = StroboscopicMap(model, phase=phase, rtol=rtol, atol=atol)
-    window = smap.window(u0, v0, transient=transient, periods=periods, variational=True)
-    if window.status.ok:
-        exponents, error, history = exponents_from_logs(window.logs, model.period, blocks)
+    window = window_options(window, dict(transient=600, periods=2000), **settings).classifying()
+    blocks = check_blocks(blocks, window.periods)
+    u0 = _validate.real("u0", u0)
+    v0 = _validate.real("v0", v0)
+    run = StroboscopicMap(model, window).window(u0, v0, variational=True)
+    if run.status.ok:
+        exponents, error, history = exponents_from_logs(run.logs, model.period, blocks)
     else:
         exponents = error = np.full(2, np.nan)
-        history = np.full((periods, 2), np.nan)
+        history = np.full((window.periods, 2), np.nan)
     return LyapunovExponents(model=model, exponents=exponents, error=error, history=history, blocks=blocks,
-                             u0=u0, v0=v0, phase=smap.phase, transient=transient, periods=periods,
-                             rtol=smap.rtol, atol=smap.atol, final_state=window.y_end,
-                             poincare=window.points, status=window.status)
+                             u0=u0, v0=v0, window=window, final_state=run.y_end, poincare=run.points,
+                             status=run.status)
+
+
+def check_blocks(blocks, periods: int) -> int:
+    """The number of blocks of the convergence estimate: 2 <= blocks <= periods."""
+    return _validate.count("blocks", blocks, 2, periods)

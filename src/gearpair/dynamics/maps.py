@@ -12,19 +12,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import _validate
+from .._kernels.contract import N_HARM_ROWS
+from ..encoding import model_attributes, statuses_from_codes, types_from_codes
+from ..options import WindowOptions, window_options
 from ..results import ParameterMap, Trajectory
-from .documents import TYPE_NAMES, model_attributes
-from .grid import GridJob, run_grid
-from .stroboscopic import StroboscopicMap, _count, _real, vary
+from ..system import check_parameter, with_parameter
+from .grid import ChunkSettings, GridJob, run_grid
+from .lyapunov import check_blocks
+from .stroboscopic import StroboscopicMap
 
 __all__ = ["parameter_map", "IntervalSection", "interval_section"]
 
 
-def parameter_map(model, x, y, *, u0: float = 0.0, v0: float = 0.0, phase: float = 0.0, transient: int = 400,
-                  periods: int = 64, rtol: float = 1e-10, atol: float = 1e-12, tol: float = 1e-6,
-                  max_period: int = 32, lyapunov: bool = True, blocks: int = 8, keep: int = 4, executor=None,
-                  store=None, resume: bool = False, chunk_size: int | None = None, progress: bool = True,
-                  on_chunk=None) -> ParameterMap:
+def parameter_map(model, x, y, *, u0: float = 0.0, v0: float = 0.0, window: WindowOptions | None = None,
+                  lyapunov: bool = True, blocks: int = 8, keep: int = 4, executor=None, store=None,
+                  resume: bool = False, chunk_size: int | None = None, progress: bool = True, on_chunk=None,
+                  **settings) -> ParameterMap:
     """Period, motion type and λ1 over the grid ``x`` × ``y`` of two parameters.
 
     Parameters
@@ -35,8 +39,8 @@ def parameter_map(model, x, y, *, u0: float = 0.0, v0: float = 0.0, phase: float
         Name and values of each axis (names as in :func:`bifurcation_diagram`).
     u0, v0 : float
         Initial state of every point, on the section Ωt ≡ ``phase``.
-    transient, periods : int
-        Window of every point (periods >= 2).
+    window : WindowOptions, optional
+        The window of every point (periods >= 2); or any of its settings as keywords.
     lyapunov : bool
         Integrate the variational equations along the window for both exponents.
     keep : int
@@ -46,9 +50,12 @@ def parameter_map(model, x, y, *, u0: float = 0.0, v0: float = 0.0, phase: float
     """
     from ..execution import executor as make_executor
 
+    window = window_options(window, **settings).classifying()
     (xn, xv), (yn, yv) = x, y
     if xn == yn:
         raise ValueError(f"the two parameters must differ, got {xn!r} twice")
+    for name in (xn, yn):
+        check_parameter(model, name)
     xv = np.asarray(xv, dtype=float).ravel()
     yv = np.asarray(yv, dtype=float).ravel()
     for name, v in ((xn, xv), (yn, yv)):
@@ -56,24 +63,18 @@ def parameter_map(model, x, y, *, u0: float = 0.0, v0: float = 0.0, phase: float
             raise ValueError(f"the values of {name} must hold at least one point, got none")
         if not np.all(np.isfinite(v)):
             raise ValueError(f"the values of {name} must be finite, got {v[~np.isfinite(v)][0]!r}")
-    transient = _count("transient", transient, 0)
-    periods = _count("periods", periods, 2)
-    keep = min(_count("keep", keep, 1), periods)
-    max_period = _count("max_period", max_period, 1)
-    tol = _real("tol", tol, "finite and > 0", lambda x: x > 0.0)
-    y0 = np.array([_real("u0", u0), _real("v0", v0)])
-    smaps = [StroboscopicMap(vary(vary(model, xn, a), yn, b), phase=phase, rtol=rtol, atol=atol)
-             for a in xv for b in yv]
+    keep = min(_validate.count("keep", keep, 1), window.periods)
+    blocks = check_blocks(blocks, window.periods) if lyapunov else 0
+    y0 = np.array([_validate.real("u0", u0), _validate.real("v0", v0)])
+    smaps = [StroboscopicMap(with_parameter(with_parameter(model, xn, a), yn, b), window) for a in xv for b in yv]
     H = max(s.harm.shape[1] for s in smaps)
-    HARM = np.zeros((len(smaps), 4, H))
+    HARM = np.zeros((len(smaps), N_HARM_ROWS, H))
     for i, s in enumerate(smaps):
         HARM[i, :, : s.harm.shape[1]] = s.harm
-    first = smaps[0]
     job = GridJob(
         dims=((xn, xv), (yn, yv)), Y0=np.tile(y0, (len(smaps), 1)), PAR=np.stack([s.par for s in smaps]),
-        HARM=HARM, transient=transient, periods=periods, phase=first.phase, rtol=first.rtol, atol=first.atol,
-        max_steps=first.max_steps(transient + periods), variational=bool(lyapunov), tol=tol,
-        max_period=max_period, keep=keep, blocks=blocks if lyapunov else 0,
+        HARM=HARM, settings=ChunkSettings(window, smaps[0].max_steps(window.transient + window.periods),
+                                          variational=bool(lyapunov), keep=keep, blocks=blocks),
         attrs=model_attributes(model) | {"job": "parameter map", "u0": y0[0], "v0": y0[1]})
     ex = executor if executor is not None else make_executor()
     try:
@@ -84,12 +85,11 @@ def parameter_map(model, x, y, *, u0: float = 0.0, v0: float = 0.0, phase: float
             ex.close()
     lam = ds["lyapunov"].values[..., 0] if lyapunov else None
     lam_err = ds["lyapunov_error"].values[..., 0] if lyapunov else None
+    status = np.array(statuses_from_codes(ds["status"].values), dtype=object).reshape(ds["status"].shape)
     return ParameterMap(
         model=model, parameters=(xn, yn), values=(xv, yv), period=ds["period"].values.astype(np.int64),
-        types=np.array(TYPE_NAMES, dtype=object)[ds["type"].values.astype(np.int64)],
-        u_max=ds["u_max"].values, u_min=ds["u_min"].values, lyapunov=lam, lyapunov_error=lam_err,
-        status=ds["status"].values.astype(np.int64), u0=float(y0[0]), v0=float(y0[1]), phase=first.phase,
-        transient=transient, periods=periods, rtol=first.rtol, atol=first.atol, tol=tol)
+        types=types_from_codes(ds["type"].values), u_max=ds["u_max"].values, u_min=ds["u_min"].values,
+        lyapunov=lam, lyapunov_error=lam_err, status=status, u0=float(y0[0]), v0=float(y0[1]), window=window)
 
 
 @dataclass(frozen=True)
@@ -125,9 +125,9 @@ class IntervalSection:
         return self.trajectory.poincare[(t >= start) & (t < stop)]
 
 
-def interval_section(model, u0: float = 0.0, v0: float = 0.0, *, transient: int = 600, periods: int = 2000,
-                     phase: float = 0.0, period: int = 4, tol: float = 1e-2, min_run: int = 8,
-                     samples_per_period: int = 32, rtol: float = 1e-10, atol: float = 1e-12) -> IntervalSection:
+def interval_section(model, u0: float = 0.0, v0: float = 0.0, *, window: WindowOptions | None = None,
+                     period: int = 4, tol: float = 1e-2, min_run: int = 8, samples_per_period: int = 32,
+                     **settings) -> IntervalSection:
     """Poincaré section and time history of one run, split into regular and irregular intervals.
 
     Parameters
@@ -135,8 +135,9 @@ def interval_section(model, u0: float = 0.0, v0: float = 0.0, *, transient: int 
     model : GearPair
     u0, v0 : float
         State at t = 0.
-    transient, periods, phase, samples_per_period, rtol, atol
-        As in :func:`gearpair.integrate.simulate` (the section at Ωt ≡ ``phase``).
+    window, samples_per_period
+        As in :func:`gearpair.simulate` (default transient 600, periods 2000; the section at
+        Ωt ≡ ``phase``).
     period : int
         n of the regular motion (4 near the paper's crisis at Ω ≈ 0.2213).
     tol : float
@@ -147,11 +148,11 @@ def interval_section(model, u0: float = 0.0, v0: float = 0.0, *, transient: int 
     """
     from ..integrate import simulate
 
-    period = _count("period", period, 1)
-    min_run = _count("min_run", min_run, 1)
-    tol = _real("tol", tol, "finite and > 0", lambda x: x > 0.0)
-    tr = simulate(model, u0, v0, transient=transient, periods=periods, phase=phase,
-                  samples_per_period=samples_per_period, rtol=rtol, atol=atol, check=True)
+    window = window_options(window, dict(transient=600, periods=2000), **settings)
+    period = _validate.count("period", period, 1)
+    min_run = _validate.count("min_run", min_run, 1)
+    tol = _validate.positive("tol", tol)
+    tr = simulate(model, u0, v0, window=window, samples_per_period=samples_per_period, check=True)
     P = tr.poincare
     K = P.shape[0]
     close = np.zeros(K, dtype=bool)

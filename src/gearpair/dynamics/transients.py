@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .stroboscopic import StroboscopicMap, _count, _real
+from .. import _validate
+from .stroboscopic import StroboscopicMap
 
 __all__ = ["transient_lifetime"]
 
@@ -40,12 +41,12 @@ def transient_lifetime(model, u0: float, v0: float, *, max_periods: int = 30000,
     int or None
         None when the motion has not settled within ``max_periods``.
     """
-    max_periods = _count("max_periods", max_periods, 1)
-    block = _count("block", block, run + 1 if isinstance(run, int) and run > 0 else 2)
-    run = _count("run", run, 1)
-    tol = _real("tol", tol, "finite and > 0", lambda x: x > 0.0)
+    max_periods = _validate.count("max_periods", max_periods, 1)
+    run = _validate.count("run", run, 1)
+    block = _validate.count("block", block, run + 1)
+    tol = _validate.positive("tol", tol)
     smap = StroboscopicMap(model, phase=phase, rtol=rtol, atol=atol)
-    y = np.array([_real("u0", u0), _real("v0", v0)])
+    y = np.array([_validate.real("u0", u0), _validate.real("v0", v0)])
     previous = y.copy()
     count = 0
     total = 0

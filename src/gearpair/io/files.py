@@ -1,4 +1,10 @@
-"""Saving result objects: JSON documents (a stable interface), CSV and NetCDF files."""
+"""Data files of the results: CSV tables, NetCDF and Zarr datasets.
+
+One check for every output (:func:`check_output`: known suffix, existing writable folder),
+made before any work. Motion types, periods and statuses are written as
+:mod:`gearpair.encoding` says: codes with flag attributes in NetCDF/Zarr, names in CSV (an
+empty field for none).
+"""
 
 from __future__ import annotations
 
@@ -9,22 +15,25 @@ from pathlib import Path
 
 import numpy as np
 
-from .model import GearPair
-from .results import SteadyState, Trajectory
+from ..encoding import PERIOD_ATTRS, STATUS_ATTRS, TYPE_ATTRS, model_attributes, status_codes, type_codes, type_name
+from ..results import BifurcationDiagram, LyapunovExponents, Trajectory
 
-__all__ = ["DATA_SUFFIXES", "check_data_path", "model_document", "simulation_document", "save_trajectory"]
+__all__ = ["TRAJECTORY_SUFFIXES", "RESPONSE_SUFFIXES", "DIAGRAM_SUFFIXES", "GRID_SUFFIXES", "PLOT_SUFFIXES",
+           "check_output", "save_trajectory", "save_response", "save_diagram", "diagram_dataset", "save_lyapunov"]
 
-DATA_SUFFIXES = (".csv", ".nc")
+TRAJECTORY_SUFFIXES = (".csv", ".nc")
+RESPONSE_SUFFIXES = (".csv", ".nc")
+DIAGRAM_SUFFIXES = (".csv", ".nc", ".zarr")
+GRID_SUFFIXES = (".zarr", ".nc")
+PLOT_SUFFIXES = (".png", ".pdf", ".svg")
 
 
-def _number(x: float) -> float | None:
-    """JSON has no NaN or infinity; they become null."""
-    x = float(x)
-    return x if math.isfinite(x) else None
-
-
-def check_writable(option: str, path: Path) -> Path:
-    """Refuse, before any work, an output whose folder does not exist or cannot be written."""
+def check_output(path, suffixes, option: str = "--out") -> Path:
+    """Refuse, before any work, an output whose format is unknown or whose folder does not exist
+    or cannot be written."""
+    path = Path(path)
+    if path.suffix.lower() not in suffixes:
+        raise ValueError(f"{option} must end in {', '.join(suffixes)}, got {str(path)!r}")
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.is_dir():
         raise ValueError(f"{option} must be in an existing folder, got {str(path)!r}")
@@ -33,75 +42,23 @@ def check_writable(option: str, path: Path) -> Path:
     return path
 
 
-def check_data_path(path: str | Path) -> Path:
-    """Refuse a data file name whose format is unknown, before any work is done."""
-    path = Path(path)
-    if path.suffix.lower() not in DATA_SUFFIXES:
-        raise ValueError(f"--out must end in {' or '.join(DATA_SUFFIXES)}, got {str(path)!r}")
-    return check_writable("--out", path)
+def _write_csv(path: Path, header, rows) -> Path:
+    with path.open("w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(header)
+        writer.writerows(rows)
+    return path
 
 
-def model_document(model: GearPair) -> dict:
-    """The model's parameters as plain JSON values."""
-    doc = {
-        "zeta": model.zeta,
-        "omega": model.omega,
-        "f0": model.f0,
-        "stiffness_cos": list(model.stiffness_cos),
-        "stiffness_sin": list(model.stiffness_sin),
-        "forcing_cos": list(model.forcing_cos),
-        "forcing_sin": list(model.forcing_sin),
-    }
-    if model.paper:
-        doc["paper"] = dict(model.paper)
-    return doc
+def _write_dataset(ds, path: Path) -> Path:
+    if path.suffix.lower() == ".zarr":
+        ds.to_zarr(path, mode="w-", consolidated=False)
+    else:
+        ds.to_netcdf(path, engine="scipy")
+    return path
 
 
-def simulation_document(trajectory: Trajectory, steady: SteadyState | None) -> dict:
-    """The JSON document of ``gearpair simulate --json`` (fields documented in README)."""
-    doc = {
-        "status": trajectory.status.name.lower(),
-        "message": trajectory.message,
-        "period": None,
-        "type": None,
-        "u_max": None,
-        "u_min": None,
-        "amplitude": None,
-        "deviation": None,
-        "best_period": None,
-    }
-    if steady is not None:
-        doc.update(
-            period=steady.period,
-            type=steady.type.value if steady.type is not None else None,
-            u_max=steady.u_max,
-            u_min=steady.u_min,
-            amplitude=steady.amplitude,
-            deviation=_number(steady.deviation),
-            best_period=steady.best_period,
-        )
-    doc.update(
-        poincare=[[_number(u), _number(v)] for u, v in trajectory.poincare],
-        phase=trajectory.phase,
-        t_end=trajectory.t_end,
-        final_state=[_number(x) for x in trajectory.y_end[:2]],
-        crossings_in_window=len(trajectory.crossings.between(trajectory.window_start, math.inf)),
-        stats=dict(trajectory.stats),
-        transient=trajectory.transient,
-        periods=trajectory.periods,
-        rtol=trajectory.rtol,
-        atol=trajectory.atol,
-        model=model_document(trajectory.model),
-    )
-    scales = trajectory.model.scales
-    if scales is not None and steady is not None:
-        doc["physical"] = {
-            "x_max_m": float(scales.to_metres(steady.u_max)),
-            "x_min_m": float(scales.to_metres(steady.u_min)),
-            "amplitude_m": float(scales.to_metres(steady.amplitude)),
-            "time_scale_s": scales.time,
-        }
-    return doc
+# --------------------------------------------------------------------------- trajectories
 
 
 def _columns(trajectory: Trajectory) -> dict[str, np.ndarray]:
@@ -116,30 +73,24 @@ def _columns(trajectory: Trajectory) -> dict[str, np.ndarray]:
     return cols
 
 
-def save_trajectory(trajectory: Trajectory, path: str | Path) -> Path:
+def save_trajectory(trajectory: Trajectory, path) -> Path:
     """Write the window's samples (and, in NetCDF, the Poincaré points and crossings).
 
     CSV: one row per dense sample, columns t, u, v (and t_s, x_m, mesh_force_N for a
     physical model). NetCDF (classic format, via scipy): the same plus variables
     ``poincare_t``, ``poincare_u``, ``poincare_v``, ``crossing_t``, ``crossing_boundary``,
-    ``crossing_v`` and the model's parameters as global attributes.
+    ``crossing_v`` and the model's parameters and window settings as global attributes.
     """
-    path = check_data_path(path)
+    path = check_output(path, TRAJECTORY_SUFFIXES)
     cols = _columns(trajectory)
     if path.suffix.lower() == ".csv":
-        with path.open("w", newline="") as fh:
-            writer = csv.writer(fh)
-            writer.writerow(cols)
-            writer.writerows(zip(*(c.tolist() for c in cols.values())))
-        return path
+        return _write_csv(path, cols, zip(*(c.tolist() for c in cols.values())))
     from scipy.io import netcdf_file
 
     window = trajectory.crossings.between(trajectory.window_start, math.inf)
     with netcdf_file(path, "w") as nc:
         # Attributes as float64 arrays: scipy would store a bare Python float as float32.
-        attributes = {k: v for k, v in model_document(trajectory.model).items() if k != "paper"}
-        attributes |= {f"paper_{k}": v for k, v in (trajectory.model.paper or {}).items() if v is not None}
-        attributes |= {"transient": trajectory.transient, "periods": trajectory.periods, "phase": trajectory.phase}
+        attributes = model_attributes(trajectory.model) | trajectory.window.as_dict()
         for key, value in attributes.items():
             setattr(nc, key, np.atleast_1d(np.asarray(value, dtype=np.float64)))
         nc.createDimension("time", len(trajectory.t))
@@ -156,107 +107,108 @@ def save_trajectory(trajectory: Trajectory, path: str | Path) -> Path:
     return path
 
 
-def _pairs(z) -> list:
-    return [[_number(c.real), _number(c.imag)] for c in np.asarray(z, dtype=complex)]
+# --------------------------------------------------------------------------- response diagrams
+
+_RESPONSE_HEADER = ("branch", "period", "method", "{parameter}", "u_max", "u_min", "amplitude", "type", "stable",
+                    "abs_multiplier_1", "abs_multiplier_2", "u0", "v0")
 
 
-def orbit_document(orbit) -> dict:
-    """The JSON document of ``gearpair orbit --json`` (fields documented in README)."""
-    return {
-        "converged": orbit.converged,
-        "message": orbit.message,
-        "u0": orbit.u0,
-        "v0": orbit.v0,
-        "omega": orbit.omega,
-        "period": orbit.period,
-        "phase": orbit.phase,
-        "type": str(orbit.type) if orbit.type is not None else None,
-        "u_max": _number(orbit.u_max),
-        "u_min": _number(orbit.u_min),
-        "amplitude": _number(orbit.amplitude),
-        "multipliers": _pairs(orbit.multipliers),
-        "stable": orbit.stable if orbit.converged else None,
-        "crossing_times": [float(t) for t in orbit.crossing_times],
-        "crossing_boundaries": [int(b) for b in orbit.crossing_boundaries],
-        "iterations": orbit.iterations,
-        "residual": _number(orbit.residual),
-        "model": model_document(orbit.model),
-    }
-
-
-def response_document(diagram) -> dict:
-    """The JSON document of ``gearpair response --json`` (fields documented in README)."""
-    name = diagram.parameter
-    branches = []
-    for branch in diagram.branches:
-        points = []
-        for k in range(len(branch)):
-            point = {
-                name: float(branch.values[k]),
-                "u_max": _number(branch.u_max[k]),
-                "u_min": _number(branch.u_min[k]),
-                "amplitude": _number(branch.amplitude[k]),
-                "type": str(branch.types[k]) if branch.types[k] is not None else None,
-                "stable": bool(branch.stable[k]),
-            }
-            if branch.multipliers.shape[1]:
-                point["multipliers"] = _pairs(branch.multipliers[k])
-            if np.all(np.isfinite(branch.states[k])):
-                point["u0"], point["v0"] = float(branch.states[k, 0]), float(branch.states[k, 1])
-            points.append(point)
-        branches.append({
-            "period": branch.period,
-            "method": branch.method,
-            "points": points,
-            "special_points": [{"kind": s.kind, name: s.value, "index": s.index, "detail": s.detail}
-                               for s in branch.special_points],
-            "message": branch.message,
-        })
-    doc = {"parameter": name, "start": diagram.start, "stop": diagram.stop, "method": diagram.method,
-           "message": diagram.message, "branches": branches, "model": model_document(diagram.model)}
-    if diagram.overlay is not None:
-        doc["direct_integration"] = [
-            {name: float(x), "u_max": _number(a), "u_min": _number(b), "amplitude": _number(c),
-             "period": None if not np.isfinite(n) else int(n)}
-            for x, a, b, c, n in zip(*(diagram.overlay[k] for k in ("values", "u_max", "u_min", "amplitude", "period")))
-        ]
-    return doc
-
-
-def save_response(diagram, path: str | Path) -> Path:
+def save_response(diagram, path) -> Path:
     """Write a response diagram's branches, one row per point (CSV) or as NetCDF variables.
 
     Columns: branch, period, method, the parameter, u_max, u_min, amplitude, type, stable,
     |multiplier 1|, |multiplier 2|, u0, v0.
     """
-    path = check_data_path(path)
-    rows = []
+    path = check_output(path, RESPONSE_SUFFIXES)
+    columns = {name.format(parameter=diagram.parameter): [] for name in _RESPONSE_HEADER}
     for i, b in enumerate(diagram.branches):
         mods = np.abs(b.multipliers) if b.multipliers.shape[1] else np.full((len(b), 2), np.nan)
         for k in range(len(b)):
-            rows.append([i, b.period, b.method, float(b.values[k]), float(b.u_max[k]), float(b.u_min[k]),
-                         float(b.amplitude[k]), str(b.types[k]), int(b.stable[k]), float(mods[k, 0]),
-                         float(mods[k, 1]), float(b.states[k, 0]), float(b.states[k, 1])])
-    header = ["branch", "period", "method", diagram.parameter, "u_max", "u_min", "amplitude", "type",
-              "stable", "abs_multiplier_1", "abs_multiplier_2", "u0", "v0"]
+            row = (i, b.period, b.method, float(b.values[k]), float(b.u_max[k]), float(b.u_min[k]),
+                   float(b.amplitude[k]), b.types[k], int(b.stable[k]), float(mods[k, 0]), float(mods[k, 1]),
+                   float(b.states[k, 0]), float(b.states[k, 1]))
+            for column, value in zip(columns.values(), row):
+                column.append(value)
     if path.suffix.lower() == ".csv":
-        with path.open("w", newline="") as fh:
-            writer = csv.writer(fh)
-            writer.writerow(header)
-            writer.writerows(rows)
-        return path
+        columns["type"] = [type_name(t) or "" for t in columns["type"]]
+        return _write_csv(path, columns, zip(*columns.values()))
     from scipy.io import netcdf_file
 
     with netcdf_file(path, "w") as nc:
         nc.parameter = diagram.parameter
         nc.method = diagram.method
-        nc.createDimension("point", len(rows))
-        for j, name in enumerate(header):
-            if name in ("method", "type"):
+        nc.createDimension("point", len(columns["branch"]))
+        for name, values in columns.items():
+            if name == "method":
+                continue
+            if name == "type":
+                var = nc.createVariable("type", "b", ("point",))
+                var[:] = type_codes(values)
+                var.flag_values = TYPE_ATTRS["flag_values"]
+                var.flag_meanings = TYPE_ATTRS["flag_meanings"]
                 continue
             kind = "i" if name in ("branch", "period", "stable") else "d"
-            nc.createVariable(name, kind, ("point",))[:] = np.array([r[j] for r in rows], dtype=float)
-        type_codes = {"I": 1, "II": 2, "III": 3, "IV": 4}
-        nc.createVariable("type", "i", ("point",))[:] = np.array([type_codes.get(r[7], 0) for r in rows])
-        nc.type_codes = "0 none, 1 I, 2 II, 3 III, 4 IV"
+            nc.createVariable(name, kind, ("point",))[:] = np.array(values, dtype=float)
     return path
+
+
+# --------------------------------------------------------------------------- orbit diagrams
+
+
+def diagram_dataset(diagram: BifurcationDiagram):
+    """The diagram as an xarray Dataset with dimensions (point, section[, exponent])."""
+    import xarray as xr
+
+    data = {
+        "poincare_u": (("point", "section"), diagram.poincare[:, :, 0]),
+        "poincare_v": (("point", "section"), diagram.poincare[:, :, 1]),
+        "period": ("point", diagram.period.astype(np.int32), PERIOD_ATTRS),
+        "type": ("point", type_codes(diagram.types), TYPE_ATTRS),
+        "u_max": ("point", diagram.u_max),
+        "u_min": ("point", diagram.u_min),
+        "deviation": ("point", diagram.deviation),
+        "final_u": ("point", diagram.final_states[:, 0]),
+        "final_v": ("point", diagram.final_states[:, 1]),
+        "status": ("point", status_codes(diagram.status), STATUS_ATTRS),
+    }
+    if diagram.lyapunov is not None:
+        data["lyapunov"] = (("point", "exponent"), diagram.lyapunov)
+        data["lyapunov_error"] = (("point", "exponent"), diagram.lyapunov_error)
+    attrs = model_attributes(diagram.model) | diagram.window.as_dict() | {
+        "parameter": diagram.parameter, "u0": diagram.u0, "v0": diagram.v0,
+        "first_transient": diagram.first_transient, "message": diagram.message}
+    return xr.Dataset(data, coords={diagram.parameter: ("point", diagram.values)}, attrs=attrs)
+
+
+def save_diagram(diagram: BifurcationDiagram, path) -> Path:
+    """Write the diagram: ``.csv`` one row per Poincaré point, ``.nc`` / ``.zarr`` the dataset."""
+    path = check_output(path, DIAGRAM_SUFFIXES)
+    if path.suffix.lower() == ".csv":
+        rows = ([repr(float(diagram.values[i])), k, repr(float(u)), repr(float(v)), int(diagram.period[i]),
+                 type_name(diagram.types[i]) or "", repr(float(diagram.u_max[i])), repr(float(diagram.u_min[i]))]
+                for i in range(len(diagram)) for k, (u, v) in enumerate(diagram.poincare[i]))
+        return _write_csv(path, [diagram.parameter, "section", "u", "v", "period", "type", "u_max", "u_min"], rows)
+    return _write_dataset(diagram_dataset(diagram), path)
+
+
+# --------------------------------------------------------------------------- Lyapunov exponents
+
+
+def save_lyapunov(result: LyapunovExponents, path) -> Path:
+    """Write the running estimates: one row (or entry) per sampled period."""
+    path = check_output(path, DIAGRAM_SUFFIXES)
+    k = np.arange(1, result.window.periods + 1)
+    if path.suffix.lower() == ".csv":
+        rows = ([int(row[0])] + [repr(float(x)) for x in row[1:]]
+                for row in zip(k, result.history[:, 0], result.history[:, 1], result.poincare[:, 0],
+                               result.poincare[:, 1]))
+        return _write_csv(path, ["period", "lambda1", "lambda2", "poincare_u", "poincare_v"], rows)
+    import xarray as xr
+
+    ds = xr.Dataset(
+        {"lambda1": ("period", result.history[:, 0]), "lambda2": ("period", result.history[:, 1]),
+         "poincare_u": ("period", result.poincare[:, 0]), "poincare_v": ("period", result.poincare[:, 1])},
+        coords={"period": k},
+        attrs=model_attributes(result.model) | result.window.as_dict() | {
+            "exponents": result.exponents, "error": result.error, "blocks": result.blocks})
+    return _write_dataset(ds, path)

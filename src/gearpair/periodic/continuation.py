@@ -20,11 +20,11 @@ import dataclasses
 
 import numpy as np
 
-from .._validate import count
+from .. import _validate
 from ..model import GearPair
 from ..results import Branch, PeriodicOrbit, SpecialPoint, is_stable
 from ..steady import motion_type
-from .parameters import check_parameter, parameter_value, with_parameter
+from ..system import check_parameter, parameter_value, with_parameter
 from .shooting import stroboscopic_map
 
 __all__ = ["continuation"]
@@ -37,8 +37,8 @@ class _Point:
 
     def __init__(self, y, lam, M, out):
         self.y, self.lam, self.M = y, lam, M
-        self.u_min = float(np.min(out[3]))
-        self.u_max = float(np.max(out[4]))
+        self.u_min = float(np.min(out.u_min))
+        self.u_max = float(np.max(out.u_max))
 
     @property
     def X(self):
@@ -246,7 +246,7 @@ def continuation(orbit: PeriodicOrbit, parameter: str = "omega", bounds: tuple[f
         raise ValueError(f"orbit must be converged to start a continuation ({orbit.message})")
     model = orbit.model
     check_parameter(model, parameter)
-    count("max_points", max_points, 2)
+    _validate.count("max_points", max_points, 2)
     if not 0.0 < ds_min <= ds <= ds_max:
         raise ValueError(f"steps must satisfy 0 < ds_min <= ds <= ds_max, got {ds_min}, {ds}, {ds_max}")
     lam0 = parameter_value(model, parameter)

@@ -11,25 +11,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._validate import count, real
+from .. import _validate
 from ..integrate import simulate
 from ..model import GearPair
 from ..results import Branch, MotionType, ResponseDiagram
 from ..steady import steady_state
+from ..system import check_parameter, with_parameter
 from .continuation import continuation, join
-from .parameters import check_parameter, with_parameter
 from .shooting import advance, find_orbit, stroboscopic_map
 
 __all__ = ["response_diagram"]
 
 _INITIAL_STATES = ((0.0, 0.0), (1.5, 0.0), (3.0, 0.0), (-1.5, 0.0), (-3.0, 0.0), (0.0, 2.0), (0.0, -2.0))
-
-
-def _check_range(start, stop):
-    real("range start", start)
-    real("range stop", stop)
-    if start == stop:
-        raise ValueError(f"range must not be empty: START = STOP = {start!r}")
 
 
 def _on_branch(branch: Branch, model: GearPair, lam: float, states: np.ndarray, phase: float) -> bool:
@@ -159,11 +152,11 @@ def response_diagram(model: GearPair, start: float, stop: float, *, parameter: s
     ResponseDiagram
         With the direct-integration sweep as ``overlay`` (dots in plots).
     """
-    _check_range(start, stop)
+    _validate.interval("range", start, stop)
     check_parameter(model, parameter)
-    count("sweep_points", sweep_points, 2)
-    count("max_period", max_period, 1, 64)
-    count("transient", transient, 0)
+    _validate.count("sweep_points", sweep_points, 2)
+    _validate.count("max_period", max_period, 1, 64)
+    _validate.count("transient", transient, 0)
     low, high = min(start, stop), max(start, stop)
     ds_max = (high - low) / 40.0 if ds_max is None else ds_max
     collector = _Collector(model, parameter, low, high, phase, ds_max, max_points, max_branches)
@@ -275,7 +268,7 @@ def period_doubling_cascade(orbit, parameter: str = "omega", bounds: tuple[float
     branch has no period doubling in ``bounds`` or the switch fails. Each branch's first
     period doubling in ``direction`` is the one followed.
     """
-    count("levels", levels, 1, 8)
+    _validate.count("levels", levels, 1, 8)
     model = orbit.model
     check_parameter(model, parameter)
     if bounds is None:

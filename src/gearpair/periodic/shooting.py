@@ -13,21 +13,18 @@ import math
 
 import numpy as np
 
-from .._kernels.integrator import integrate_periods
-from .._validate import count, real
-from ..integrate import _kernel_inputs
+from .. import _validate
+from ..integrate import integrate
 from ..model import GearPair
-from ..results import STATUS_BY_CODE, PeriodicOrbit
+from ..results import PeriodicOrbit
 from ..steady import motion_type
+from ..system import STATE_DIM, VARIATIONAL_DIM
 
 __all__ = ["find_orbit", "stroboscopic_map", "ShootingError"]
 
 # Shooting integrates more tightly than a simulation: the orbit is "exact" to this.
 RTOL = 1e-12
 ATOL = 1e-12
-_IDENTITY6 = np.array([0.0, 0.0, 1.0, 0.0, 0.0, 1.0])
-_NO_SAMPLES = np.empty(0)
-
 
 class ShootingError(RuntimeError):
     """Raised by ``find_orbit(..., check=True)`` when Newton's method does not converge."""
@@ -41,41 +38,39 @@ def stroboscopic_map(model: GearPair, y, period: int = 1, phase: float = 0.0, *,
                      rtol: float = RTOL, atol: float = ATOL, max_steps: int = 10**7):
     """P(y) = state after ``period`` forcing periods from y on the section Ωt = phase.
 
-    Returns ``(P(y), monodromy or None, kernel output)``; raises RuntimeError if the
-    integration stopped early.
+    Returns ``(P(y), monodromy or None, the kernel's Integration)``; raises RuntimeError if
+    the integration stopped early.
     """
-    par, harm = _kernel_inputs(model)
-    y0 = np.empty(6 if jacobian else 2)
-    y0[:2] = y
+    y0 = np.zeros(VARIATIONAL_DIM if jacobian else STATE_DIM)
+    y0[:STATE_DIM] = y
     if jacobian:
-        y0[2:] = _IDENTITY6[2:]
-    out = integrate_periods(y0, _section_time(model, phase), period, 0.0, par, harm, rtol, atol, max_steps,
-                            0.0, _NO_SAMPLES)
-    if out[0] != 0:
-        raise RuntimeError(STATUS_BY_CODE[out[0]].value)
-    y_end = out[1]
-    return y_end[:2].copy(), (y_end[2:].reshape(2, 2).copy() if jacobian else None), out
+        y0[STATE_DIM:] = np.eye(STATE_DIM).ravel()  # Φ(0) = I, row-major
+    out = integrate(model, y0, _section_time(model, phase), period, rtol=rtol, atol=atol, max_steps=max_steps)
+    if not out.status.ok:
+        raise RuntimeError(out.status.value)
+    y_end = out.y_end
+    return (y_end[:STATE_DIM].copy(), (y_end[STATE_DIM:].reshape(STATE_DIM, STATE_DIM).copy() if jacobian else None),
+            out)
 
 
 def advance(model: GearPair, y, duration: float, rtol: float = RTOL, atol: float = ATOL) -> np.ndarray:
     """The state ``duration`` (< T) after the state y at t = 0 (mod T)."""
-    par, harm = _kernel_inputs(model)
-    out = integrate_periods(np.asarray(y, dtype=float).copy(), 0.0, 0, duration, par, harm, rtol, atol, 10**7,
-                            0.0, _NO_SAMPLES)
-    if out[0] != 0:
-        raise RuntimeError(STATUS_BY_CODE[out[0]].value)
-    return out[1][:2].copy()
+    out = integrate(model, np.asarray(y, dtype=float).copy(), 0.0, 0, duration, rtol=rtol, atol=atol,
+                    max_steps=10**7)
+    if not out.status.ok:
+        raise RuntimeError(out.status.value)
+    return out.y_end[:STATE_DIM].copy()
 
 
 def _check(model, u0, v0, period, phase, tol, max_iter):
     if not isinstance(model, GearPair):
-        raise TypeError(f"model must be a GearPair, got {type(model).__name__}")
-    real("u0", u0)
-    real("v0", v0)
-    count("period", period, 1, 64)
-    real("phase", phase, "in [0, 2π)", lambda x: 0.0 <= x < 2.0 * math.pi)
-    real("tol", tol, "> 0", lambda x: x > 0.0)
-    count("max_iter", max_iter, 1)
+        raise _validate.KindError(f"model must be a GearPair, got {type(model).__name__}")
+    _validate.real("u0", u0)
+    _validate.real("v0", v0)
+    _validate.count("period", period, 1, 64)
+    _validate.phase("phase", phase)
+    _validate.positive("tol", tol)
+    _validate.count("max_iter", max_iter, 1)
 
 
 def find_orbit(model: GearPair, u0: float, v0: float, *, period: int = 1, phase: float = 0.0,
@@ -159,9 +154,9 @@ def orbit_at(model: GearPair, y, period: int, phase: float, *, monodromy=None, c
     try:
         _, M, out = stroboscopic_map(model, y, period, phase, jacobian=True)
         monodromy = M
-        u_min = float(np.min(out[3]))
-        u_max = float(np.max(out[4]))
-        crossing_times, crossing_boundaries = out[6], out[7].astype(np.int8)
+        u_min = float(np.min(out.u_min))
+        u_max = float(np.max(out.u_max))
+        crossing_times, crossing_boundaries = out.crossing_t, out.crossing_boundary.astype(np.int8)
     except RuntimeError as exc:
         u_min = u_max = math.nan
         crossing_times, crossing_boundaries = np.empty(0), np.empty(0, dtype=np.int8)

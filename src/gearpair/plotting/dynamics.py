@@ -1,4 +1,4 @@
-"""matplotlib figures of the global-dynamics results. Imported only when a plot is asked for."""
+"""Figures of the global-dynamics results: orbit diagrams, Lyapunov exponents, basins, maps, sections."""
 
 from __future__ import annotations
 
@@ -6,20 +6,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .plotting import check_plot_path
+from .common import LABELS, check_plot_path, pyplot, save
 
 __all__ = ["plot_bifurcation", "plot_lyapunov", "plot_basins", "plot_map", "plot_section"]
-
-_LABELS = {"omega": "Ω", "zeta": "ζ", "f0": "f0", "eps": "ε", "mu": "μ", "f1": "f1", "theta": "θ"}
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def _extent(a, b):
@@ -33,16 +22,16 @@ def _extent(a, b):
 
 def plot_bifurcation(diagram, path) -> Path:
     """The classic orbit diagram: u at the Poincaré phase against the parameter (and λ1 below, if computed)."""
-    plt = _pyplot()
+    plt = pyplot()
     path = check_plot_path(path)
     rows = 2 if diagram.lyapunov is not None else 1
     fig, axes = plt.subplots(rows, 1, figsize=(8, 3.2 * rows + 1), sharex=True, squeeze=False)
     ax = axes[0, 0]
-    x = np.repeat(diagram.values, diagram.periods)
+    x = np.repeat(diagram.values, diagram.window.periods)
     ax.plot(x, diagram.poincare[:, :, 0].ravel(), ".", color="k", ms=1.2, mew=0)
-    ax.set_ylabel(f"u at Ωt ≡ {diagram.phase:.3g}")
-    name = _LABELS.get(diagram.parameter, diagram.parameter)
-    ax.set_title(f"orbit diagram, {diagram.periods} sections per value after {diagram.transient} periods")
+    ax.set_ylabel(f"u at Ωt ≡ {diagram.window.phase:.3g}")
+    name = LABELS.get(diagram.parameter, diagram.parameter)
+    ax.set_title(f"orbit diagram, {diagram.window.periods} sections per value after {diagram.window.transient} periods")
     if diagram.lyapunov is not None:
         ax2 = axes[1, 0]
         ax2.plot(diagram.values, diagram.lyapunov[:, 0], ".-", ms=3, lw=0.8)
@@ -52,17 +41,15 @@ def plot_bifurcation(diagram, path) -> Path:
     if diagram.values.size > 1 and diagram.values[0] > diagram.values[-1]:
         axes[-1, 0].invert_xaxis()
     fig.tight_layout()
-    fig.savefig(path, dpi=150)
-    plt.close(fig)
-    return path
+    return save(fig, path)
 
 
 def plot_lyapunov(result, path) -> Path:
     """Running estimates of both exponents against the number of sampled periods."""
-    plt = _pyplot()
+    plt = pyplot()
     path = check_plot_path(path)
     fig, ax = plt.subplots(figsize=(7, 4))
-    k = np.arange(1, result.periods + 1)
+    k = np.arange(1, result.window.periods + 1)
     for i in range(2):
         ax.plot(k, result.history[:, i], label=f"λ{i + 1} = {result.exponents[i]:.5g} ± {result.error[i]:.1g}")
     ax.axhline(0.0, color="0.5", lw=0.6)
@@ -72,14 +59,12 @@ def plot_lyapunov(result, path) -> Path:
     ax.set_title(f"Lyapunov exponents, Ω = {result.model.omega:.6g} (sum {result.sum:.6g}, −2ζ = {-2 * result.model.zeta:.6g})")
     ax.legend()
     fig.tight_layout()
-    fig.savefig(path, dpi=150)
-    plt.close(fig)
-    return path
+    return save(fig, path)
 
 
 def plot_basins(basins, path) -> Path:
     """Basin map on the (u0, u0') grid, one colour per attractor, its Poincaré points marked."""
-    plt = _pyplot()
+    plt = pyplot()
     from matplotlib.colors import ListedColormap
 
     path = check_plot_path(path)
@@ -91,22 +76,20 @@ def plot_basins(basins, path) -> Path:
     ax.imshow(basins.labels.T + 1, origin="lower", extent=extent, aspect="auto", cmap=cmap,
               vmin=-0.5, vmax=n + 0.5, interpolation="nearest")
     for a, c in zip(basins.attractors, colours):
-        what = f"n = {a.period}, type {a.type.value}" if a.period else "not periodic"
+        what = f"n = {a.period}, type {a.type}" if a.period else "not periodic"
         ax.plot(a.points[:, 0], a.points[:, 1], "o", mfc=c, mec="k", ms=6,
                 label=f"{a.label}: {what} ({100 * a.fraction:.1f} %)")
     ax.set_xlabel("u at the section")
     ax.set_ylabel("u' at the section")
-    ax.set_title(f"basins of attraction, Ω = {basins.model.omega:.6g}, Ωt ≡ {basins.phase:.3g}")
+    ax.set_title(f"basins of attraction, Ω = {basins.model.omega:.6g}, Ωt ≡ {basins.window.phase:.3g}")
     ax.legend(fontsize=8, loc="upper right")
     fig.tight_layout()
-    fig.savefig(path, dpi=150)
-    plt.close(fig)
-    return path
+    return save(fig, path)
 
 
 def plot_map(pmap, path) -> Path:
     """Period (colour) and, if computed, λ1 over the parameter plane."""
-    plt = _pyplot()
+    plt = pyplot()
     path = check_plot_path(path)
     cols = 2 if pmap.lyapunov is not None else 1
     fig, axes = plt.subplots(1, cols, figsize=(6.5 * cols, 5), squeeze=False)
@@ -114,7 +97,7 @@ def plot_map(pmap, path) -> Path:
 
     a, b = pmap.values
     extent = _extent(a, b)
-    names = [_LABELS.get(p, p) for p in pmap.parameters]
+    names = [LABELS.get(p, p) for p in pmap.parameters]
     found = np.unique(pmap.period)
     index = np.searchsorted(found, pmap.period)
     colours = plt.get_cmap("tab10")(np.arange(found.size) % 10)
@@ -135,14 +118,12 @@ def plot_map(pmap, path) -> Path:
         ax.set_xlabel(names[0])
         ax.set_ylabel(names[1])
     fig.tight_layout()
-    fig.savefig(path, dpi=150)
-    plt.close(fig)
-    return path
+    return save(fig, path)
 
 
 def plot_section(section, path) -> Path:
     """Time history and Poincaré section of one run, regular and irregular intervals apart (Fig. 11)."""
-    plt = _pyplot()
+    plt = pyplot()
     path = check_plot_path(path)
     tr = section.trajectory
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.5), gridspec_kw={"width_ratios": [2, 1]})
@@ -156,8 +137,6 @@ def plot_section(section, path) -> Path:
     ax2.set_xlabel("u")
     ax2.set_ylabel("u'")
     ax2.legend(fontsize=8)
-    ax1.set_title(f"Ω = {tr.model.omega:.6g}: time history; Poincaré section at Ωt ≡ {tr.phase:.3g}")
+    ax1.set_title(f"Ω = {tr.model.omega:.6g}: time history; Poincaré section at Ωt ≡ {tr.window.phase:.3g}")
     fig.tight_layout()
-    fig.savefig(path, dpi=150)
-    plt.close(fig)
-    return path
+    return save(fig, path)

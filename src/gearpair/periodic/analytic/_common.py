@@ -11,13 +11,13 @@ a `GearPair` (with or without its eq. 4 record) or a plain mapping of those name
 from __future__ import annotations
 
 import math
-import numbers
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from ... import _validate
 from ...model import GearPair
 from ...results import MotionType
 
@@ -34,15 +34,6 @@ class AnalyticWarning(UserWarning):
 # a few per cent at eps = 0.2; types II/III u_max error grows past 2 % near eps = 0.1).
 EPS_WARN = 0.1
 SIGMA_WARN = 25.0
-
-
-def _real(name, value, rule="finite", ok=None):
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ValueError(f"{name} must be a real number ({rule}), got {value!r}")
-    value = float(value)
-    if not math.isfinite(value) or (ok is not None and not ok(value)):
-        raise ValueError(f"{name} must be {rule}, got {value!r}")
-    return value
 
 
 @dataclass(frozen=True)
@@ -76,7 +67,7 @@ class PaperParams:
 
     def with_omega(self, omega: float) -> PaperParams:
         return PaperParams(self.eps, self.zeta, self.f0, self.f1_hat, self.theta,
-                           _real("omega", omega, "finite and > 0", lambda v: v > 0), self.extra)
+                           _validate.positive("omega", omega), self.extra)
 
     def model(self) -> GearPair:
         """The eq. 4 model (first harmonics only) these parameters describe."""
@@ -136,21 +127,21 @@ def paper_params(source, omega: float | None = None) -> PaperParams:
         for key in ("eps", "f0", "omega"):
             if key not in d and not (key == "omega" and omega is not None):
                 raise ValueError(f"{key} must be given (paper eq. 4 parameters), got {sorted(d)}")
-        eps = _real("eps", d["eps"], "finite and >= 0", lambda v: v >= 0)
+        eps = _validate.nonnegative("eps", d["eps"])
         if ("mu" in d) == ("zeta" in d):
             raise ValueError(f"exactly one of mu and zeta must be given (zeta = eps*mu), got {sorted(d)}")
-        zeta = (_real("mu", d["mu"], "finite and >= 0", lambda v: v >= 0) * eps if "mu" in d
-                else _real("zeta", d["zeta"], "finite and >= 0", lambda v: v >= 0))
+        zeta = (_validate.nonnegative("mu", d["mu"]) * eps if "mu" in d
+                else _validate.nonnegative("zeta", d["zeta"]))
         if ("f1" in d) == ("f1_hat" in d):
             raise ValueError(f"exactly one of f1 and f1_hat (= eps*f1) must be given, got {sorted(d)}")
-        f1_hat = _real("f1", d["f1"]) * eps if "f1" in d else _real("f1_hat", d["f1_hat"])
-        pp = PaperParams(eps, zeta, _real("f0", d["f0"]), f1_hat, _real("theta", d.get("theta", 0.0)),
+        f1_hat = _validate.real("f1", d["f1"]) * eps if "f1" in d else _validate.real("f1_hat", d["f1_hat"])
+        pp = PaperParams(eps, zeta, _validate.real("f0", d["f0"]), f1_hat, _validate.real("theta", d.get("theta", 0.0)),
                          d.get("omega") if omega is None else omega)
     else:
         raise ValueError(f"model must be a GearPair or a mapping of eq. 4 parameters, got {type(source).__name__}")
-    om = _real("omega", pp.omega, "finite and > 0", lambda v: v > 0)
-    _real("zeta", pp.zeta, "finite and >= 0", lambda v: v >= 0)
-    _real("f0", pp.f0)
+    om = _validate.positive("omega", pp.omega)
+    _validate.nonnegative("zeta", pp.zeta)
+    _validate.real("f0", pp.f0)
     return PaperParams(pp.eps, pp.zeta, pp.f0, pp.f1_hat, pp.theta, om, pp.extra)
 
 

@@ -20,7 +20,8 @@ import math
 
 import numpy as np
 
-from ._common import AnalyticSteadyState, _real, paper_params, warn_assumptions
+from ... import _validate
+from ._common import AnalyticSteadyState, paper_params, warn_assumptions
 
 __all__ = ["duffing_slow_flow", "duffing_steady_states"]
 
@@ -38,7 +39,7 @@ def duffing_steady_states(model, omega=None, *, alpha, warn=True) -> list[Analyt
     a^2 from eq. 27, gamma by back-substitution, stability from the eigenvalues of the slow-flow
     Jacobian (in ``eigenvalues``, slow time eps t).  ``alpha`` (the cubic spring coefficient of
     eq. 26) has no default: the paper gives none."""
-    alpha = _real("alpha", alpha)
+    alpha = _validate.real("alpha", alpha)
     pp = paper_params(model, omega)
     notes = warn_assumptions(pp, "duffing", stacklevel=3) if warn else []
     if pp.eps == 0.0:

@@ -153,7 +153,8 @@ def _cartesian_fixed_point(pp):
 
 def _roots_a(pp):
     k = eq9_polynomial(*_eq9_coefficients(pp))
-    assert k[0] == 0
+    if k[0] != 0:  # eq. 9 is a^2 times a cubic in X = a^2 identically (docs/analytic.md)
+        raise RuntimeError(f"internal error: eq. 9's constant term is {k[0]!r}, not 0")
     cubic = np.array(k[1:][::-1], dtype=float)  # k4 X^3 + k3 X^2 + k2 X + k1
     # normalize to avoid overflow of the large e-coefficients (they carry 2/eps^2)
     cubic = cubic / np.max(np.abs(cubic))

@@ -1,0 +1,160 @@
+"""One encoding of what a result says, shared by the result types and every file format.
+
+- **Motion type** (paper sect. 3): :class:`MotionType` in results; in arrays and files the
+  int8 code of :mod:`gearpair._kernels.contract` (0 none, 1..4 I..IV, with CF ``flag_values``
+  and ``flag_meanings`` attributes); in JSON and CSV its name ("I".."IV", JSON ``null`` and
+  an empty CSV field for none).
+- **Period**: ``int | None`` for one motion (None: not periodic to tolerance); in arrays and
+  files int32 with ``NOT_PERIODIC`` = 0; in JSON ``null``.
+- **Status** of an integration: :class:`Status` in results, whose value is the message; in
+  arrays and files the kernel's int8 code (with ``flag_meanings``); in JSON its name in lower
+  case (``success``, ``max_steps``, ...).
+- **The model**: :func:`model_record` (plain values, for JSON) and :func:`model_attributes`
+  (flat numbers, for NetCDF/Zarr attributes).
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+
+import numpy as np
+
+from ._kernels import contract
+
+__all__ = ["MotionType", "Status", "NOT_PERIODIC", "type_code", "type_from_code", "type_codes", "types_from_codes",
+           "type_name", "period_code", "period_or_none", "status_codes", "statuses_from_codes", "TYPE_ATTRS",
+           "STATUS_ATTRS", "PERIOD_ATTRS", "number", "model_record", "model_attributes"]
+
+NOT_PERIODIC = contract.NOT_PERIODIC
+
+
+class MotionType(enum.Enum):
+    """The paper's classification of steady motions (sect. 3) by where u goes."""
+
+    I = "I"  # noqa: E741 - the paper's name: stays in contact, no impacts
+    II = "II"  # single-sided impacts
+    III = "III"  # double-sided impacts
+    IV = "IV"  # never touches: |u| < 1 throughout
+
+    def __str__(self) -> str:
+        return self.value
+
+
+class Status(enum.Enum):
+    """How an integration ended; the value is the message shown to the user."""
+
+    SUCCESS = "integration reached the final time"
+    MAX_STEPS = "stopped: the maximum number of steps was reached before the final time (raise max_steps)"
+    STEP_TOO_SMALL = "stopped: the step size fell below 1e-14 of the forcing period"
+    NOT_FINITE = "stopped: the state became infinite or NaN"
+    CHATTERING = "stopped: more than 8 crossings of u = ±1 at one instant (chattering)"
+
+    @property
+    def ok(self) -> bool:
+        return self is Status.SUCCESS
+
+    @property
+    def code(self) -> int:
+        """The kernel's status code."""
+        return _STATUS_CODE[self]
+
+    @classmethod
+    def from_code(cls, code: int) -> Status:
+        return _STATUS_BY_CODE[int(code)]
+
+
+_STATUS_BY_CODE = {contract.SUCCESS: Status.SUCCESS, contract.MAX_STEPS: Status.MAX_STEPS,
+                   contract.STEP_TOO_SMALL: Status.STEP_TOO_SMALL, contract.NOT_FINITE: Status.NOT_FINITE,
+                   contract.CHATTERING: Status.CHATTERING}
+_STATUS_CODE = {s: c for c, s in _STATUS_BY_CODE.items()}
+
+_TYPE_BY_CODE = {contract.TYPE_NONE: None, contract.TYPE_I: MotionType.I, contract.TYPE_II: MotionType.II,
+                 contract.TYPE_III: MotionType.III, contract.TYPE_IV: MotionType.IV}
+_TYPE_CODE = {t: c for c, t in _TYPE_BY_CODE.items()}
+
+TYPE_ATTRS = {"long_name": "motion type (paper sect. 3)", "flag_values": np.arange(5, dtype=np.int8),
+              "flag_meanings": "none I II III IV"}
+STATUS_ATTRS = {"long_name": "how the integration ended", "flag_values": np.arange(len(Status), dtype=np.int8),
+                "flag_meanings": " ".join(Status.from_code(c).name.lower() for c in range(len(Status)))}
+PERIOD_ATTRS = {"long_name": "period n of the Poincaré sequence in forcing periods, 0 if not periodic"}
+
+
+def type_code(t: MotionType | None) -> int:
+    """The int code of a motion type (0 for None)."""
+    return _TYPE_CODE[t]
+
+
+def type_from_code(code: int) -> MotionType | None:
+    return _TYPE_BY_CODE[int(code)]
+
+
+def type_codes(types) -> np.ndarray:
+    """Motion types (MotionType or None) as an int8 array of codes, same shape."""
+    types = np.asarray(types, dtype=object)
+    return np.vectorize(type_code, otypes=[np.int8])(types) if types.size else np.zeros(types.shape, np.int8)
+
+
+def types_from_codes(codes) -> np.ndarray:
+    """Codes as an object array of MotionType or None, same shape."""
+    codes = np.asarray(codes)
+    out = np.empty(codes.shape, dtype=object)
+    for index, c in np.ndenumerate(codes):
+        out[index] = _TYPE_BY_CODE[int(c)]
+    return out
+
+
+def type_name(t: MotionType | None) -> str | None:
+    """"I".."IV", or None."""
+    return None if t is None else t.value
+
+
+def period_code(period: int | None) -> int:
+    return NOT_PERIODIC if period is None else int(period)
+
+
+def period_or_none(code) -> int | None:
+    code = int(code)
+    return None if code == NOT_PERIODIC else code
+
+
+def status_codes(statuses) -> np.ndarray:
+    return np.array([s.code for s in statuses], dtype=np.int8)
+
+
+def statuses_from_codes(codes) -> tuple:
+    return tuple(Status.from_code(c) for c in np.asarray(codes).ravel())
+
+
+def number(x) -> float | None:
+    """A float for JSON, which has no NaN or infinity: those become null."""
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def model_record(model) -> dict:
+    """The model's parameters as plain values (JSON)."""
+    doc = {
+        "zeta": model.zeta,
+        "omega": model.omega,
+        "f0": model.f0,
+        "stiffness_cos": list(model.stiffness_cos),
+        "stiffness_sin": list(model.stiffness_sin),
+        "forcing_cos": list(model.forcing_cos),
+        "forcing_sin": list(model.forcing_sin),
+    }
+    if model.paper:
+        doc["paper"] = {k: (list(v) if isinstance(v, tuple) else v) for k, v in model.paper.items()}
+    return doc
+
+
+def model_attributes(model) -> dict:
+    """The model's parameters as flat float64 attributes (NetCDF classic holds no nesting);
+    the eq. 4 record, when there is one, as ``paper_eps``, ``paper_mu``, ..."""
+    attrs = {}
+    for key, value in model_record(model).items():
+        if key == "paper":
+            attrs |= {f"paper_{k}": np.asarray(v, dtype=float) for k, v in value.items() if v is not None}
+        else:
+            attrs[key] = np.asarray(value, dtype=float)
+    return attrs

@@ -1,0 +1,18 @@
+"""matplotlib figures of the result objects. Imported only when a plot is asked for."""
+
+from .._lazy import lazy_exports
+
+_EXPORTS = {
+    "plot_trajectory": "trajectory",
+    "plot_response": "response",
+    "plot_bifurcation": "dynamics",
+    "plot_lyapunov": "dynamics",
+    "plot_basins": "dynamics",
+    "plot_map": "dynamics",
+    "plot_section": "dynamics",
+    "check_plot_path": "common",
+}
+
+__all__ = sorted(_EXPORTS)
+
+__getattr__, __dir__ = lazy_exports(__name__, globals(), _EXPORTS)

@@ -1,0 +1,63 @@
+"""Figure of a direct integration: time history, phase plane with Poincaré points, spectrum."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..results import SteadyState, Trajectory
+from .common import check_plot_path, pyplot, save
+
+__all__ = ["plot_trajectory"]
+
+
+def _title(trajectory: Trajectory, steady: SteadyState | None) -> str:
+    m = trajectory.model
+    head = f"Ω = {m.omega:.6g}, ζ = {m.zeta:.4g}, f0 = {m.f0:.4g}"
+    if steady is None:
+        return head
+    if steady.periodic:
+        return f"{head} — period {steady.period}, type {steady.type.value}"
+    return f"{head} — not periodic (best n = {steady.best_period}, deviation {steady.deviation:.1e})"
+
+
+def plot_trajectory(trajectory: Trajectory, path: str | Path, steady: SteadyState | None = None,
+                    show_periods: int = 8) -> Path:
+    """Time history, phase plane with Poincaré points, and amplitude spectrum, in one figure."""
+    plt = pyplot()
+    path = check_plot_path(path)
+    T = trajectory.model.period
+    t, u, v = trajectory.t, trajectory.u, trajectory.v
+    fig, (ax_t, ax_p, ax_s) = plt.subplots(1, 3, figsize=(15, 4.5), constrained_layout=True)
+
+    last = t >= t[-1] - show_periods * T
+    ax_t.plot(t[last] / T, u[last], lw=1.0)
+    for b in (-1.0, 1.0):
+        ax_t.axhline(b, color="0.6", lw=0.8, ls="--")
+    ax_t.set_xlabel("t / T")
+    ax_t.set_ylabel("u")
+    ax_t.set_title("time history (last periods)")
+
+    ax_p.plot(u, v, lw=0.5, color="0.4")
+    ax_p.plot(trajectory.poincare[:, 0], trajectory.poincare[:, 1], "o", ms=4, color="C3",
+              label=f"Poincaré points (Ωt = {trajectory.window.phase:.3g} mod 2π)")
+    for b in (-1.0, 1.0):
+        ax_p.axvline(b, color="0.6", lw=0.8, ls="--")
+    ax_p.set_xlabel("u")
+    ax_p.set_ylabel("u'")
+    ax_p.legend(loc="upper right", fontsize=8)
+    ax_p.set_title("phase plane")
+
+    # One-sided amplitude spectrum over whole periods: harmonics of Ω fall on bins.
+    dt = t[1] - t[0]
+    spectrum = np.abs(np.fft.rfft(u - u.mean())) * 2.0 / u.size
+    freq = np.fft.rfftfreq(u.size, dt) * 2.0 * np.pi / trajectory.model.omega
+    ax_s.semilogy(freq, np.maximum(spectrum, 1e-16), lw=0.8)
+    ax_s.set_xlim(0.0, min(freq[-1], 8.0))
+    ax_s.set_xlabel("frequency / Ω")
+    ax_s.set_ylabel("|U|")
+    ax_s.set_title("amplitude spectrum")
+
+    fig.suptitle(_title(trajectory, steady))
+    return save(fig, path, dpi=110)

@@ -1,0 +1,113 @@
+"""The system seam: a :class:`GearPair` as the compiled kernels see it, and its parameters by name.
+
+Everything that computes with a model goes through here: the integrator, shooting,
+continuation, the orbit diagram, basins and maps. Two jobs, each done once:
+
+1. **Packing** (:func:`kernel_inputs`): the model's coefficients of eq. 2 into the ``par`` and
+   ``harm`` arrays of the kernel contract (:mod:`gearpair._kernels.contract`, which names every
+   index). In region r of the backlash (r = +1 contact, 0 free flight, -1 back contact) the
+   kernels integrate the linear equation u'' + 2ζu' + k_r w(t)(u - r) = f(t), k_r = |r|, and
+   restart on the boundaries u = ±1 (:mod:`gearpair._kernels.rhs`).
+2. **Parameters** (:func:`with_parameter`): the one rule for setting each of the scalar
+   parameters a sweep, a map or a continuation may vary (:data:`gearpair.parameters.PARAMETERS`). ``omega``,
+   ``zeta`` and ``f0`` are coefficients of eq. 2; ``eps``, ``mu``, ``f1`` and ``theta`` are
+   parameters of the paper's eq. 4 and need a model built from it (its record is kept up to
+   date). The derived quantities follow eq. 4: ζ = εμ, so varying ε holds μ (and f1) and
+   changes ζ and the forcing amplitude εf1 with it; varying ζ recomputes μ = ζ/ε. What cannot
+   be held fixed is refused: μ or ε at ε = 0 (ζ = εμ is then 0 whatever μ), ε or f1 of a
+   Fig. 12 model with several harmonics.
+
+Adding a model variant means changing :mod:`gearpair.model`, this module and the kernels.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+
+from . import _validate
+from ._kernels import contract
+from .model import GearPair
+from .parameters import MODEL_PARAMETERS, PAPER_PARAMETERS, PARAMETERS
+
+__all__ = ["kernel_inputs", "PARAMETERS", "MODEL_PARAMETERS", "PAPER_PARAMETERS", "check_parameter",
+           "parameter_value", "with_parameter", "STATE_DIM", "VARIATIONAL_DIM"]
+
+STATE_DIM = contract.STATE_DIM
+VARIATIONAL_DIM = contract.VARIATIONAL_DIM
+
+
+@functools.lru_cache(maxsize=1024)
+def kernel_inputs(model: GearPair) -> tuple[np.ndarray, np.ndarray]:
+    """The ``(par, harm)`` arrays of the kernel contract for ``model``.
+
+    Cached, since sweeps and Newton iterations ask for the same model many times; the kernels
+    never write to them (callers that must own a copy, e.g. to stack a grid, copy).
+    """
+    par = np.empty(contract.N_PAR)
+    par[contract.ZETA] = model.zeta
+    par[contract.OMEGA] = model.omega
+    par[contract.F0] = model.f0
+    p, q, a, b = model.harmonics()
+    harm = np.empty((contract.N_HARM_ROWS, p.size))
+    harm[contract.STIFFNESS_COS] = p
+    harm[contract.STIFFNESS_SIN] = q
+    harm[contract.FORCING_COS] = a
+    harm[contract.FORCING_SIN] = b
+    return par, harm
+
+
+def check_parameter(model: GearPair, name: str) -> str:
+    """``name`` if ``model`` can vary it; otherwise ValueError saying why and what can be varied."""
+    if not isinstance(model, GearPair):
+        raise _validate.KindError(f"model must be a GearPair, got {type(model).__name__}")
+    _validate.choice("parameter", name, PARAMETERS)
+    paper = model.paper or {}
+    if name in PAPER_PARAMETERS and not paper:
+        raise ValueError(f"parameter {name!r} is one of the paper's eq. 4 and needs a model built from it "
+                         f"(GearPair.paper, a paper preset or [paper]); this model can vary "
+                         f"{', '.join(MODEL_PARAMETERS)}")
+    if name in ("mu", "eps") and paper.get("eps") == 0.0:
+        raise ValueError(f"parameter {name!r} cannot be varied at eps = 0 (zeta = eps*mu is then fixed at 0 "
+                         "whatever mu); vary zeta instead")
+    if (name == "eps" and paper.get("eps_n") is not None) or (name == "f1" and paper.get("f_n") is not None):
+        raise ValueError(f"parameter {name!r} cannot be varied in a Fig. 12 form with several harmonics "
+                         f"(eps_n or f_n); vary omega, zeta, f0 or theta")
+    return name
+
+
+def parameter_value(model: GearPair, name: str) -> float:
+    """The current value of parameter ``name`` of ``model``."""
+    check_parameter(model, name)
+    if name in MODEL_PARAMETERS:
+        return float(getattr(model, name))
+    if name == "mu":
+        return model.zeta / model.paper["eps"]
+    return float(model.paper[name])
+
+
+def with_parameter(model: GearPair, name: str, value: float) -> GearPair:
+    """``model`` with parameter ``name`` set to ``value``, the others held as the module says.
+
+    Raises
+    ------
+    ValueError
+        If ``model`` cannot vary ``name`` (:func:`check_parameter`) or ``value`` breaks the
+        parameter's rule (e.g. ζ < 0, Ω <= 0).
+    """
+    check_parameter(model, name)
+    value = _validate.real(name, value)
+    if name == "omega":
+        return model.replace(omega=value)
+    if not model.paper:
+        return model.replace(**{name: value})
+    record = model.paper
+    kwargs = {k: record[k] for k in ("eps", "f0", "f1", "theta", "eps_n", "f_n") if record.get(k) is not None}
+    kwargs["omega"] = model.omega
+    if name == "eps":
+        kwargs["mu"] = model.zeta / record["eps"]  # eq. 4 holds mu: zeta = eps*mu follows eps
+    elif name != "mu":
+        kwargs["zeta"] = model.zeta  # exactly, not recomputed from mu
+    kwargs[name] = value
+    return GearPair.paper(**kwargs)
