@@ -14,26 +14,21 @@ Everything is measured in this process, warm (the numba cache loaded before timi
 machine's other load is printed, and the cores each run obtained (its CPU time over its
 wall time): the 2-worker speed-up cannot exceed the cores the machine leaves free.
 
-Run:  python benchmarks/bench_dynamics.py [--quick] [--skip-scipy] [--skip-grids]
+Run from the repository's root:  python -m benchmarks.bench_dynamics [--quick] [--skip-scipy] [--skip-grids]
 """
 
 from __future__ import annotations
 
 import argparse
 import os
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from gearpair import preset  # noqa: E402
-from gearpair.dynamics import basins_of_attraction, bifurcation_diagram, cascade, parameter_map  # noqa: E402
-from gearpair.execution import SerialExecutor, ThreadExecutor  # noqa: E402
-from tests.scipy_reference import solve_reference_model  # noqa: E402
+from gearpair import preset
+from gearpair.dynamics import basins_of_attraction, bifurcation_diagram, parameter_map
+from gearpair.execution import SerialExecutor, ThreadExecutor
+from tests.scipy_reference import solve_reference_model
 
 RTOL = 1e-10
 ATOL = 1e-12
@@ -89,7 +84,7 @@ def sweep(args) -> None:
           f"periods, rtol = {RTOL:g}, atol = {ATOL:g}")
     print(f"  gearpair                      {ours:8.2f} s   ({len(values) * per_value / ours:,.0f} periods/s)")
     print(f"  gearpair with both exponents  {ours_lyap:8.2f} s")
-    for c in cascade(d):
+    for c in d.changes():
         a, b = c["between"]
         print(f"    period {c['from'] or 'none'} -> {c['to'] or 'none'} between Ω = {a:.4f} and {b:.4f}")
     lam = dl.lyapunov[:, 0]

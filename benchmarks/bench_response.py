@@ -7,24 +7,19 @@ each value following the attractor with a transient and a window, run with gearp
 integrator and, extrapolated from a few values, with scipy solve_ivp restarted at events.
 Brute force sees only stable motions.
 
-Run:  python benchmarks/bench_response.py [--transient N]
+Run from the repository's root:  python -m benchmarks.bench_response [--transient N]
 """
 
 from __future__ import annotations
 
 import argparse
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from gearpair import preset, simulate  # noqa: E402
-from gearpair.periodic.response import response_diagram  # noqa: E402
-from tests.scipy_reference import solve_reference_model  # noqa: E402
+from gearpair import preset, simulate
+from gearpair.periodic import response_diagram
+from tests.scipy_reference import solve_reference_model
 
 START, STOP = 0.3, 1.6
 

@@ -108,3 +108,30 @@ def test_the_model_is_packed_only_by_the_system_seam():
     offenders = [name for name, (path, _) in MODULES.items() if name != "gearpair.system"
                  and "model.harmonics()" in path.read_text()]
     assert offenders == []
+
+
+# docs/architecture.md's table: each module's layer. A module imports only its own layer
+# (without cycles, checked above) and the layers before it.
+LAYERS = {
+    "gearpair._validate": 0, "gearpair._kernels": 0, "gearpair._lazy": 0,
+    "gearpair.model": 1, "gearpair.parameters": 1, "gearpair.options": 1, "gearpair.encoding": 1,
+    "gearpair.system": 2, "gearpair.presets": 2, "gearpair.config": 2,
+    "gearpair.results": 3, "gearpair.stores": 3,
+    "gearpair.integrate": 4, "gearpair.steady": 4, "gearpair.periodic": 4, "gearpair.dynamics": 4,
+    "gearpair.execution": 4,
+    "gearpair.io": 5, "gearpair.plotting": 5,
+    "gearpair.cli": 6, "gearpair.__main__": 6,
+}
+
+
+def _layer(name):
+    best = max((p for p in LAYERS if name == p or name.startswith(p + ".")), key=len, default=None)
+    return None if best is None else LAYERS[best]
+
+
+def test_every_module_has_a_layer_and_imports_only_down():
+    assert [n for n in MODULES if n != "gearpair" and _layer(n) is None] == []
+    upward = [f"{name} ({_layer(name)}) -> {m} ({_layer(m)})"
+              for name, (path, is_package) in MODULES.items() if name != "gearpair"
+              for m in _imports(name, path, is_package) if m != "gearpair" and _layer(m) > _layer(name)]
+    assert upward == []

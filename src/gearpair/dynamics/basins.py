@@ -107,8 +107,6 @@ def basins_of_attraction(model, u_range=(-3.0, 3.0), v_range=(-1.5, 1.5), points
     store, resume, chunk_size, progress, on_chunk
         See :func:`gearpair.dynamics.grid.run_grid`.
     """
-    from ..execution import executor as make_executor
-
     window = window_options(window, dict(transient=400, periods=32, max_period=16), **settings).classifying()
     if isinstance(points, (str, bytes)) or not hasattr(points, "__len__") or len(points) != 2:
         raise ValueError(f"points must be two counts (along u and u'), got {points!r}")
@@ -124,13 +122,8 @@ def basins_of_attraction(model, u_range=(-3.0, 3.0), v_range=(-1.5, 1.5), points
         settings=ChunkSettings(window, smap.max_steps(window.transient + window.periods), variational=False,
                                keep=window.periods, blocks=0),
         attrs=model_attributes(model) | {"job": "basins"})
-    ex = executor if executor is not None else make_executor()
-    try:
-        ds = run_grid(job, ex, store=store, resume=resume, chunk_size=chunk_size, progress=progress,
-                      label="basins", on_chunk=on_chunk)
-    finally:
-        if executor is None:
-            ex.close()
+    ds = run_grid(job, executor, store=store, resume=resume, chunk_size=chunk_size, progress=progress,
+                  label="basins", on_chunk=on_chunk)
     P = np.stack([ds["poincare_u"].values, ds["poincare_v"].values], axis=-1).reshape(N, window.periods, 2)
     labels, attractors = identify_attractors(
         ds["period"].values.ravel().astype(np.int64), ds["type"].values.ravel().astype(np.int64),

@@ -198,14 +198,15 @@ def template(job: GridJob, rows: int):
     return xr.Dataset(data, coords={a: av, b: bv}, attrs=attrs), encoding
 
 
-def run_grid(job: GridJob, executor, *, store=None, resume: bool = False, chunk_size: int | None = None,
+def run_grid(job: GridJob, executor=None, *, store=None, resume: bool = False, chunk_size: int | None = None,
              progress: bool = True, label: str = "grid", on_chunk=None):
     """Compute every chunk of ``job`` not yet in ``store`` and return the full dataset.
 
     Parameters
     ----------
     job : GridJob
-    executor : SerialExecutor, ThreadExecutor or DaskExecutor
+    executor : SerialExecutor, ThreadExecutor or DaskExecutor, optional
+        Default: threads on all cores, closed at the end.
     store : path, optional
         ``.zarr``: written chunk by chunk, resumable; ``.nc``: written at the end. None: in
         memory only.
@@ -224,8 +225,12 @@ def run_grid(job: GridJob, executor, *, store=None, resume: bool = False, chunk_
     xarray.Dataset
         Loaded in memory, with one variable per stored quantity over the two grid axes.
     """
-    from ..execution import Progress
+    from ..execution import Progress, executor as make_executor
 
+    if executor is None:
+        with make_executor() as own:
+            return run_grid(job, own, store=store, resume=resume, chunk_size=chunk_size, progress=progress,
+                            label=label, on_chunk=on_chunk)
     n1, n2 = job.shape
     if chunk_size is not None:
         _validate.count("chunk_size", chunk_size, 1)

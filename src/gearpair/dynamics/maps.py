@@ -48,8 +48,6 @@ def parameter_map(model, x, y, *, u0: float = 0.0, v0: float = 0.0, window: Wind
     executor, store, resume, chunk_size, progress, on_chunk
         See :func:`gearpair.dynamics.grid.run_grid`.
     """
-    from ..execution import executor as make_executor
-
     window = window_options(window, **settings).classifying()
     (xn, xv), (yn, yv) = x, y
     if xn == yn:
@@ -76,13 +74,8 @@ def parameter_map(model, x, y, *, u0: float = 0.0, v0: float = 0.0, window: Wind
         HARM=HARM, settings=ChunkSettings(window, smaps[0].max_steps(window.transient + window.periods),
                                           variational=bool(lyapunov), keep=keep, blocks=blocks),
         attrs=model_attributes(model) | {"job": "parameter map", "u0": y0[0], "v0": y0[1]})
-    ex = executor if executor is not None else make_executor()
-    try:
-        ds = run_grid(job, ex, store=store, resume=resume, chunk_size=chunk_size, progress=progress,
-                      label="map", on_chunk=on_chunk)
-    finally:
-        if executor is None:
-            ex.close()
+    ds = run_grid(job, executor, store=store, resume=resume, chunk_size=chunk_size, progress=progress,
+                  label="map", on_chunk=on_chunk)
     lam = ds["lyapunov"].values[..., 0] if lyapunov else None
     lam_err = ds["lyapunov_error"].values[..., 0] if lyapunov else None
     status = np.array(statuses_from_codes(ds["status"].values), dtype=object).reshape(ds["status"].shape)
