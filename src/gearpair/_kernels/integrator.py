@@ -30,7 +30,7 @@ from ._jit import jit, refresh_stale_cache
 from .contract import (CHATTERING, CROSSINGS, DENSE, MAX_STEPS, N_COUNTERS, NOT_FINITE, OMEGA, REJECTED,
                        RHS_EVALS, STEP_TOO_SMALL, STEPS, SUCCESS, ZETA)
 from .dop853 import dense, dense_component, dense_root, step
-from .rhs import rhs, stiffness_and_force
+from .rhs import rhs_given, stiffness_and_force
 from .tableau import ERROR_EXPONENT, MAX_FACTOR, MIN_FACTOR, N_STAGES, N_STAGES_DENSE, ORDER_DENSE, SAFETY
 
 # Crossings closer together than this (in time) count as zero-length segments.
@@ -59,10 +59,13 @@ def region_of(u, v, acc):
 
 
 @jit
-def _entered_region(t, y, par, harm):
-    """The region the state y at time t is in or about to enter (u'' from the free-flight equation)."""
-    _, f = stiffness_and_force(t, par, harm)
-    return region_of(y[0], y[1], f - 2.0 * par[ZETA] * y[1])
+def _enter(t, y, par, harm, dy):
+    """The region the state y at time t is in or about to enter (u'' from the free-flight
+    equation), with that region's dy/dt written into ``dy``."""
+    w, f = stiffness_and_force(t, par, harm)
+    region = region_of(y[0], y[1], f - 2.0 * par[ZETA] * y[1])
+    rhs_given(w, f, y, region, par, dy)
+    return region
 
 
 @jit
@@ -226,8 +229,7 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
     theta_ext = np.empty(_SCAN)
     u_ext = np.empty(_SCAN)
 
-    region = _entered_region(t0, y, par, harm)
-    rhs(t0, y, region, par, harm, f_old)
+    region = _enter(t0, y, par, harm, f_old)
     stats[RHS_EVALS] += 1
     h = h0 if h0 > 0.0 else 0.01 * T
     # Last accepted step in each region (index region + 1): contact needs shorter steps than
@@ -347,9 +349,8 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
             if target != 0.0:
                 e += h_done
                 y[:] = y_try
-                region = _entered_region(t0 + e, y, par, harm)
+                region = _enter(t0 + e, y, par, harm, f_old)
                 h = min(h, h_region[region + 1])
-                rhs(t0 + e, y, region, par, harm, f_old)
                 stats[RHS_EVALS] += 1
                 stats[CROSSINGS] += 1
                 cross_t, cross_b, cross_v = _record_crossing(cross_t, cross_b, cross_v, n_cross, base + e, target, y[1])
