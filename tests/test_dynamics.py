@@ -212,7 +212,7 @@ def test_interrupted_sweep_resumes_to_the_uninterrupted_store(tmp_path):
 
     with pytest.raises(Killed):
         bifurcation_diagram(model, "omega", store=tmp_path / "cut.zarr", progress=kill_after_three, **kw)
-    with pytest.raises(ValueError, match="exists: pass --resume"):
+    with pytest.raises(ValueError, match="exists: pass overwrite=True to replace it, or resume=True"):
         bifurcation_diagram(model, "omega", store=tmp_path / "cut.zarr", **kw)
     computed = []
     resumed = bifurcation_diagram(model, "omega", store=tmp_path / "cut.zarr", resume=True,

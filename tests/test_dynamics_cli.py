@@ -71,7 +71,7 @@ def test_basins_and_map_commands(capsys, tmp_path):
     # Run again: refused without --resume; with it, nothing left to compute and the same answer.
     code, _, err = run(capsys, "basins", "--points", "4", "3", "--transient", "150", "--periods", "8",
                        "--out", str(store), "--chunk-size", "6")
-    assert code == 2 and "pass --resume" in err
+    assert code == 2 and "exists: pass --overwrite to replace it, or --resume to continue it" in err
     code, out2, err = run(capsys, "basins", "--points", "4", "3", "--transient", "150", "--periods", "8",
                           "--out", str(store), "--chunk-size", "6", "--resume", "--json")
     assert code == 0 and json.loads(out2)["attractors"] == doc["attractors"]
@@ -147,7 +147,7 @@ def test_bifurcation_zarr_store_refuses_overwrite_and_resumes(capsys, tmp_path):
     code, _, err = run(capsys, *argv, "--json")
     assert code == 0, err
     code, _, err = run(capsys, *argv)
-    assert code == 2 and "pass --resume" in err
+    assert code == 2 and "exists: pass --overwrite to replace it, or --resume to continue it" in err
     code, out, err = run(capsys, *argv, "--resume", "--json")
     assert code == 0, err
     assert len(json.loads(out)["points"]) == 2

@@ -117,7 +117,7 @@ def test_interrupted_job_resumes_without_recomputing_finished_chunks(tmp_path):
     with pytest.raises(Killed):
         _map(SerialExecutor(), store=cut, chunk_size=3, on_chunk=kill_after_two)
     assert xr.open_zarr(cut, consolidated=False)["chunk_done"].values.tolist() == [1, 1, 0, 0, 0, 0]
-    with pytest.raises(ValueError, match="exists: pass --resume"):
+    with pytest.raises(ValueError, match="exists: pass overwrite=True to replace it, or resume=True"):
         _map(SerialExecutor(), store=cut, chunk_size=3)
     computed = []
     with ThreadExecutor(2) as ex:

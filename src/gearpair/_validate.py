@@ -87,3 +87,24 @@ def interval(name: str, start, stop) -> tuple[float, float]:
     if start == stop:
         raise ValueError(f"{name} must not be empty: START = STOP = {start!r}")
     return start, stop
+
+
+def _physical_memory() -> int:
+    import os
+
+    try:
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):  # not POSIX: assume a generous machine
+        return 1 << 40
+
+
+# What a computation may keep in memory: half of what the machine has.
+MEMORY_SHARE = 0.5
+
+
+def memory(what: str, nbytes: float) -> None:
+    """Refuse, before allocating, ``what`` needing more than half the machine's memory."""
+    limit = MEMORY_SHARE * _physical_memory()
+    if nbytes > limit:
+        raise ValueError(f"{what} would need {nbytes / 2**30:.3g} GiB of memory, more than the "
+                         f"{limit / 2**30:.3g} GiB allowed (half of this machine's): ask for fewer points or periods")

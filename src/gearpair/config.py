@@ -22,7 +22,7 @@ present; ``[simulate]`` is optional.  No other tables or top-level keys are allo
 ``[simulate]`` -- options for the integrator, returned as a dict of the keys present:
     ``u0``, ``v0`` (initial state), ``rtol``, ``atol``, ``poincare_phase`` (numbers);
     ``transient`` (periods discarded), ``periods`` (periods recorded) and
-    ``samples_per_period`` (integers).  Only their types are checked here; the integrator checks their values.
+    ``samples_per_period`` (integers), checked with the same rules as the command line's.
 
 A number may be written as a TOML integer or float; booleans are not numbers.
 
@@ -48,7 +48,9 @@ import datetime
 import os
 import tomllib
 
+from gearpair import _validate
 from gearpair.model import GearPair
+from gearpair.options import FIELDS, WindowOptions
 
 __all__ = ["ConfigError", "load_config"]
 
@@ -81,6 +83,8 @@ _REQUIRED = {
     "physical": ("J1", "J2", "R1", "R2", "k0", "c", "b", "omega_mesh"),
 }
 _BUILDERS = {"paper": GearPair.paper, "model": GearPair, "physical": GearPair.physical}
+# [simulate] keys spelled otherwise in the API and on the command line.
+_ALIASES = {"poincare_phase": "phase"}
 
 
 class ConfigError(ValueError):
@@ -142,8 +146,9 @@ def load_config(path: str | os.PathLike) -> tuple[GearPair, dict]:
     model : GearPair
         Built from whichever of ``[paper]``, ``[model]`` and ``[physical]`` the file holds.
     options : dict
-        The ``[simulate]`` keys present, numbers as floats and counts as ints; empty if the table
-        is absent.
+        The ``[simulate]`` keys present under the API's names (``poincare_phase`` as ``phase``),
+        numbers as floats and counts as ints, checked as the command line checks them; empty
+        if the table is absent.
 
     Raises
     ------
@@ -187,9 +192,18 @@ def load_config(path: str | os.PathLike) -> tuple[GearPair, dict]:
         return {key: _convert(path, table, key, schema[key], v) for key, v in document.get(table, {}).items()}
 
     kwargs = converted(form)
-    options = converted("simulate")
+    options = {_ALIASES.get(k, k): v for k, v in converted("simulate").items()}
     try:
         model = _BUILDERS[form](**kwargs)
     except (ValueError, TypeError) as exc:
         raise ConfigError(f"{path}: [{form}] {' '.join(str(exc).split())}") from exc
+    try:  # the same checks as the command line's and the API's, before any work
+        WindowOptions(**{k: v for k, v in options.items() if k in FIELDS})
+        for key in ("u0", "v0"):
+            if key in options:
+                _validate.real(key, options[key])
+        if "samples_per_period" in options:
+            _validate.count("samples_per_period", options["samples_per_period"], 0)
+    except (ValueError, TypeError) as exc:
+        raise ConfigError(f"{path}: [simulate] {' '.join(str(exc).split())}") from exc
     return model, options

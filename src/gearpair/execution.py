@@ -24,11 +24,15 @@ import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
 
-__all__ = ["Progress", "SerialExecutor", "ThreadExecutor", "DaskExecutor", "executor", "default_workers",
-           "CONNECT_TIMEOUT"]
+__all__ = ["Progress", "SerialExecutor", "ThreadExecutor", "DaskExecutor", "ClusterLost", "executor",
+           "default_workers", "CONNECT_TIMEOUT"]
 
 # An unreachable scheduler is reported after this many seconds.
 CONNECT_TIMEOUT = 3.0
+# How often a run waiting on a cluster looks at it, and how long it may stay without workers.
+_POLL = 1.0
+_WAIT = 0.01
+LOST_AFTER = 30.0
 
 
 def default_workers() -> int:
@@ -206,26 +210,37 @@ class DaskExecutor(SerialExecutor):
         Seconds to wait for the scheduler before giving up.
     in_flight : int, optional
         Tasks submitted ahead of the results written (default: twice the cluster's threads).
+    lost_after : float
+        Seconds without a single worker after which the cluster counts as lost.
 
     Raises
     ------
     ValueError
-        If ``distributed`` is missing, or the scheduler does not answer within ``timeout``.
+        If ``distributed`` is missing, the address is malformed, or no scheduler answers there
+        within ``timeout``.
+
+    Notes
+    -----
+    A worker that dies mid-run is replaced by the scheduler, which runs its tasks again
+    elsewhere (the results are those of the same chunks, so nothing changes). When no worker is
+    left for ``lost_after`` seconds, or the scheduler goes away, :meth:`map_chunks` raises
+    :class:`ClusterLost`; the chunks already written stay in the store for ``--resume``.
     """
 
     name = "dask"
 
-    def __init__(self, address, *, timeout: float = CONNECT_TIMEOUT, in_flight: int | None = None):
+    def __init__(self, address, *, timeout: float = CONNECT_TIMEOUT, in_flight: int | None = None,
+                 lost_after: float = LOST_AFTER):
         try:
             from distributed import Client
         except ImportError as exc:  # pragma: no cover - depends on the installation
             raise ValueError("--scheduler needs the 'distributed' package: pip install 'gearpair[dask]'") from exc
         self._own = False
+        self.lost_after = lost_after
         if isinstance(address, Client):
             self.client = address
         elif isinstance(address, str):
-            if not address.strip():
-                raise ValueError("--scheduler must be an address like tcp://host:8786, got ''")
+            host, port = _reachable(address, timeout)
             try:
                 self.client = Client(address, timeout=f"{timeout}s", set_as_default=False)
             except (OSError, TimeoutError) as exc:
@@ -241,8 +256,6 @@ class DaskExecutor(SerialExecutor):
 
     def map_chunks(self, fn, chunks):
         """Yield ``(index, result)`` as tasks finish; at most ``in_flight`` outstanding."""
-        from distributed import as_completed
-
         pending = iter(chunks)
         futures = {}
 
@@ -250,22 +263,46 @@ class DaskExecutor(SerialExecutor):
             try:
                 index, chunk = next(pending)
             except StopIteration:
-                return None
-            fut = self.client.submit(fn, chunk, 1, pure=False)
-            futures[fut] = index
-            return fut
+                return False
+            futures[self.client.submit(fn, chunk, 1, pure=False)] = index
+            return True
 
-        first = [f for f in (submit() for _ in range(self.in_flight)) if f is not None]
-        if not first:
-            return
-        queue = as_completed(first, loop=self.client.loop)
-        for fut in queue:
-            index = futures.pop(fut)
-            result = fut.result()
-            new = submit()
-            if new is not None:
-                queue.add(new)
-            yield index, result
+        while len(futures) < self.in_flight and submit():
+            pass
+        last_seen = time.monotonic()  # when a worker was last known alive
+        last_look = last_seen
+        while futures:
+            ready = [f for f in futures if f.done()]
+            if not ready:
+                time.sleep(_WAIT)
+                now = time.monotonic()
+                if now - last_look >= _POLL:
+                    last_look = now
+                    if self._workers_alive():
+                        last_seen = now
+                    elif now - last_seen >= self.lost_after:
+                        raise ClusterLost(f"no Dask worker has been alive for {self.lost_after:g} s; the chunks "
+                                          "already stored are kept: run again with --resume once workers are back")
+                continue
+            for fut in ready:
+                index = futures.pop(fut)
+                try:
+                    result = fut.result()
+                except Exception as exc:  # noqa: BLE001 - a lost scheduler cancels every future
+                    if type(exc).__name__ in ("CancelledError", "FutureCancelledError", "CommClosedError"):
+                        raise ClusterLost(f"lost the Dask scheduler ({type(exc).__name__}); the chunks already "
+                                          "stored are kept: run again with --resume") from None
+                    raise
+                submit()
+                yield index, result
+
+    def _workers_alive(self) -> bool:
+        try:
+            return bool(self.client.scheduler_info(n_workers=-1).get("workers"))
+        except TypeError:  # older distributed: no n_workers argument
+            return bool(self.client.scheduler_info().get("workers"))
+        except Exception:  # noqa: BLE001 - no answer counts as no workers
+            return False
 
     def map(self, fn, items):
         return self.client.gather(self.client.map(fn, list(items), pure=False))
@@ -273,6 +310,37 @@ class DaskExecutor(SerialExecutor):
     def close(self) -> None:
         if self._own:
             self.client.close()
+
+
+class ClusterLost(RuntimeError):
+    """The Dask scheduler or every worker went away during a run."""
+
+
+def _reachable(address: str, timeout: float) -> tuple[str, int]:
+    """(host, port) of a ``tcp://host:port`` address that accepts a connection, or ValueError.
+
+    Checked with a plain socket before distributed's Client is made: a Client whose connection
+    fails leaves an object whose finaliser prints a traceback ("Exception ignored in ...").
+    """
+    import socket
+    from urllib.parse import urlsplit
+
+    parts = urlsplit(address if "://" in address else f"tcp://{address}")
+    if parts.scheme == "inproc":  # a scheduler in this very process (tests, notebooks)
+        return parts.hostname or "", 0
+    try:
+        port = parts.port
+    except ValueError:
+        port = None
+    if parts.scheme not in ("tcp", "tls") or not parts.hostname or port is None:
+        raise ValueError(f"--scheduler must be an address like tcp://host:8786, got {address!r}")
+    try:
+        with socket.create_connection((parts.hostname, port), timeout=timeout):
+            pass
+    except OSError as exc:
+        raise ValueError(f"--scheduler: no Dask scheduler answered at {address!r} within {timeout:g} s "
+                         f"({exc.strerror or type(exc).__name__})") from None
+    return parts.hostname, port
 
 
 def executor(workers: int | None = None, scheduler=None):

@@ -12,6 +12,7 @@ from ._kernels.integrator import integrate_periods
 from .model import GearPair
 from .options import WindowOptions, window_options
 from .results import Crossings, Status, Trajectory
+from .stopping import check, stoppable
 from .system import kernel_inputs
 
 __all__ = ["simulate", "IntegrationError", "Integration", "integrate"]
@@ -56,9 +57,15 @@ def integrate(model: GearPair, y0: np.ndarray, t0: float, n_periods: int, tail: 
     return Integration(Status.from_code(out[0]), *out[1:])
 
 
+# Runs longer than this many periods go in blocks: each kernel call's per-period arrays stay
+# small, progress can be shown and a stop asked for between blocks. (Shorter runs are one call,
+# bitwise the window of the same length in a sweep.)
+BLOCK_PERIODS = 50_000
+
+
 def simulate(model: GearPair, u0: float = 0.0, v0: float = 0.0, *, window: WindowOptions | None = None,
              samples_per_period: int = 64, t_eval=None, max_steps: int | None = None, check: bool = False,
-             **settings) -> Trajectory:
+             progress: bool = False, **settings) -> Trajectory:
     """Integrate eq. 2 from (u, u') = (u0, v0) at t = 0, exactly switching at u = ±1.
 
     Parameters
@@ -79,12 +86,20 @@ def simulate(model: GearPair, u0: float = 0.0, v0: float = 0.0, *, window: Windo
         Bound on attempted steps; default 10⁵ + 5000 per period.
     check : bool
         Raise :class:`IntegrationError` instead of returning a failed status.
+    progress : bool
+        A progress bar on a terminal for runs longer than ``BLOCK_PERIODS`` periods.
 
     Returns
     -------
     Trajectory
         With ``status`` telling whether the final time was reached; a failed run keeps what
-        it integrated.
+        it integrated. A run longer than ``BLOCK_PERIODS`` periods keeps the crossings of its
+        window only (``crossings_from`` says from when).
+
+    Raises
+    ------
+    gearpair.stopping.Interrupted
+        When SIGINT or SIGTERM asked for a stop (checked between blocks of a long run).
     """
     if not isinstance(model, GearPair):
         raise _validate.KindError(f"model must be a GearPair, got {type(model).__name__}")
@@ -97,43 +112,101 @@ def simulate(model: GearPair, u0: float = 0.0, v0: float = 0.0, *, window: Windo
     t_phase = window.phase / model.omega
     t_end = t_phase + total * T
     if t_eval is None:
+        _validate.memory("the sampled window", samples_per_period * window.periods * _BYTES_PER_SAMPLE
+                         + window.periods * _BYTES_PER_PERIOD)
         t_eval = window.transient * T + np.arange(samples_per_period * window.periods) * (T / max(samples_per_period, 1))
     else:
         t_eval = _checked_times(t_eval, t_phase, t_end) - t_phase
+        _validate.memory("the sampled window", t_eval.size * _BYTES_PER_SAMPLE + window.periods * _BYTES_PER_PERIOD)
 
     run = _Run(model, window, check)
     h = 0.0
-    if t_phase > 0.0:
-        # Reach the section phase first: every period after that starts on the section.
-        first = integrate(model, y, 0.0, 0, t_phase, rtol=window.rtol, atol=window.atol, max_steps=max_steps)
-        run.add(first, 0.0)
-        if not first.status.ok:
-            return run.failed(first.status, first.elapsed, first.y_end)
-        y, h = first.y_end, first.h_last
-    out = integrate(model, y, t_phase, total, rtol=window.rtol, atol=window.atol,
-                    max_steps=max_steps - run.attempted, h0=h, t_eval=t_eval)
-    run.add(out, t_phase)
-    if not out.status.ok:
-        return run.failed(out.status, t_phase + out.elapsed, out.y_end)
-    if np.isnan(out.samples).any():
+    with stoppable():
+        if t_phase > 0.0:
+            # Reach the section phase first: every period after that starts on the section.
+            first = integrate(model, y, 0.0, 0, t_phase, rtol=window.rtol, atol=window.atol, max_steps=max_steps)
+            run.add(first, 0.0)
+            if not first.status.ok:
+                return run.failed(first.status, first.elapsed, first.y_end)
+            y, h = first.y_end, first.h_last
+        if total <= BLOCK_PERIODS:
+            out = integrate(model, y, t_phase, total, rtol=window.rtol, atol=window.atol,
+                            max_steps=max_steps - run.attempted, h0=h, t_eval=t_eval)
+            run.add(out, t_phase)
+            if not out.status.ok:
+                return run.failed(out.status, t_phase + out.elapsed, out.y_end)
+            strobe, u_min, u_max, samples, y_end = out.strobe, out.u_min, out.u_max, out.samples, out.y_end
+            strobe, u_min, u_max = strobe[window.transient + 1:], u_min[window.transient:], u_max[window.transient:]
+        else:
+            result = _in_blocks(model, y, h, t_phase, t_eval, window, max_steps, run, progress)
+            if isinstance(result, Trajectory):
+                return result
+            strobe, u_min, u_max, samples, y_end = result
+    if np.isnan(samples).any():
         raise RuntimeError("internal error: a requested sample was not produced")
-    transient = window.transient
     return Trajectory(
         model=model,
         t=t_phase + t_eval,
-        u=out.samples[:, 0].copy(),
-        v=out.samples[:, 1].copy(),
-        poincare_t=t_phase + T * np.arange(transient + 1, total + 1),
-        poincare=out.strobe[transient + 1:].copy(),
-        period_u_min=out.u_min[transient:].copy(),
-        period_u_max=out.u_max[transient:].copy(),
+        u=samples[:, 0].copy(),
+        v=samples[:, 1].copy(),
+        poincare_t=t_phase + T * np.arange(window.transient + 1, total + 1),
+        poincare=strobe.copy(),
+        period_u_min=u_min.copy(),
+        period_u_max=u_max.copy(),
         crossings=run.crossings(),
         t_end=t_end,
-        y_end=out.y_end,
+        y_end=y_end,
         window=window,
         stats=run.stats(),
-        status=out.status,
+        status=Status.SUCCESS,
+        crossings_from=run.crossings_from,
     )
+
+
+# Bytes kept per dense sample (t, u, v and the kernel's copy) and per sampled period (its Poincaré
+# point, extremes and time), for the memory check before anything is allocated.
+_BYTES_PER_SAMPLE = 48
+_BYTES_PER_PERIOD = 48
+
+
+def _in_blocks(model, y, h, t_phase, t_eval, window, max_steps, run, progress):
+    """A long run, ``BLOCK_PERIODS`` periods a kernel call: (strobe, u_min, u_max, samples, y_end)
+    of the window, or a failed Trajectory."""
+    from .execution import Progress
+
+    T = model.period
+    total = window.transient + window.periods
+    strobe = np.empty((window.periods, 2))
+    u_min = np.empty(window.periods)
+    u_max = np.empty(window.periods)
+    samples = np.full((t_eval.size, 2), np.nan)
+    run.keep_crossings_from(window.transient * T)
+    done = 0
+    with Progress(total, "simulate", enabled=None if progress else False, unit="periods") as bar:
+        while done < total:
+            n = min(BLOCK_PERIODS, total - done)
+            start = done * T  # elapsed from the section at t_phase
+            lo, hi = np.searchsorted(t_eval, [start, start + n * T], side="left")
+            hi = t_eval.size if done + n == total else hi
+            out = integrate(model, y, t_phase, n, rtol=window.rtol, atol=window.atol,
+                            max_steps=max_steps - run.attempted, h0=h, t_eval=t_eval[lo:hi] - start)
+            run.add(out, t_phase + start)
+            if not out.status.ok:
+                return run.failed(out.status, t_phase + start + out.elapsed, out.y_end)
+            samples[lo:hi] = out.samples
+            # Periods done .. done + n of the run; the window is periods transient .. total.
+            first = max(done, window.transient)
+            if first < done + n:
+                k = first - window.transient
+                m = done + n - first
+                strobe[k:k + m] = out.strobe[first - done + 1:]
+                u_min[k:k + m] = out.u_min[first - done:]
+                u_max[k:k + m] = out.u_max[first - done:]
+            y, h = out.y_end, out.h_last
+            done += n
+            bar.update(n)
+            check("nothing was written")
+    return strobe, u_min, u_max, samples, y
 
 
 def _checked_times(t_eval, t_phase: float, t_end: float) -> np.ndarray:
@@ -153,10 +226,17 @@ class _Run:
         self.model, self.window, self.check = model, window, check
         self.parts = []
         self.counters = np.zeros(N_COUNTERS, dtype=np.int64)
+        self.crossings_from = 0.0
+
+    def keep_crossings_from(self, t: float) -> None:
+        """Record only the crossings at t or later (a long run keeps its window's)."""
+        self.crossings_from = t
 
     def add(self, out: Integration, t_start: float):
         """Record a kernel call that began at time ``t_start``."""
-        self.parts.append((out.crossing_t + t_start, out.crossing_boundary, out.crossing_v))
+        t = out.crossing_t + t_start
+        keep = t >= self.crossings_from
+        self.parts.append((t[keep], out.crossing_boundary[keep], out.crossing_v[keep]))
         self.counters += out.stats
 
     @property
@@ -176,4 +256,4 @@ class _Run:
             raise IntegrationError(f"{status.value} (at t = {t_end:.6g})")
         empty = np.empty(0)
         return Trajectory(self.model, empty, empty, empty, empty, np.empty((0, 2)), empty, empty,
-                          self.crossings(), t_end, y_end, self.window, self.stats(), status)
+                          self.crossings(), t_end, y_end, self.window, self.stats(), status, self.crossings_from)

@@ -348,28 +348,42 @@ class GearPair:
         M2_cos, M2_sin = _reals("M2_cos", M2_cos), _reals("M2_sin", M2_sin)
         e_cos, e_sin = _reals("e_cos", e_cos), _reals("e_sin", e_sin)
 
-        denom = J1 * R2**2 + J2 * R1**2
-        m = J1 * J2 / denom
-        omega0 = math.sqrt(k0 / m)
-        force = k0 * b
+        def derived(name, value):
+            # Data of wildly different scales can overflow or underflow the reduction to eq. 2.
+            value = float(value)
+            if not math.isfinite(value) or value == 0.0 and name in ("J1 R2^2 + J2 R1^2", "m", "omega0", "k0 b"):
+                raise ValueError(f"the physical data give {name} = {value!r}, which eq. 2 cannot be normalised "
+                                 "with: the quantities overflow or underflow double precision (check their units)")
+            return value
+
+        with np.errstate(all="ignore"):  # in numpy floats: overflow gives inf, not an exception
+            J1, J2, R1, R2, k0, b, c, M1, M2 = map(np.float64, (J1, J2, R1, R2, k0, b, c, M1, M2))
+            denom = derived("J1 R2^2 + J2 R1^2", J1 * R2 * R2 + J2 * R1 * R1)
+            m = derived("m", J1 * J2 / denom)
+            omega0 = derived("omega0", np.sqrt(k0 / m))
+            force = derived("k0 b", k0 * b)
+            zeta = derived("zeta", c / (2.0 * np.sqrt(m * k0)))
+            omega = derived("Omega", omega_mesh / omega0)
+            f0 = derived("f0", (R1 * J2 * M1 - R2 * J1 * M2) / denom / force)
 
         def forcing(*series):
             size = max(map(len, series))
             M1_h, M2_h, e_h = (np.pad(np.array(h, dtype=float), (0, size - len(h))) for h in series)
-            torque = (R1 * J2 * M1_h - R2 * J1 * M2_h) / denom
-            # f_M = -m e'' turns each error harmonic into m (n omega_M)^2 times itself, same phase.
-            error = m * (np.arange(1, size + 1) * omega_mesh) ** 2 * e_h
-            return tuple(float(v) for v in (torque + error) / force)
+            with np.errstate(all="ignore"):
+                torque = (R1 * J2 * M1_h - R2 * J1 * M2_h) / denom
+                # f_M = -m e'' turns each error harmonic into m (n omega_M)^2 times itself, same phase.
+                error = m * (np.arange(1, size + 1) * omega_mesh) ** 2 * e_h
+                return tuple(derived("a forcing harmonic", v) for v in (torque + error) / force)
 
         return cls(
-            zeta=c / (2.0 * math.sqrt(m * k0)),
-            omega=omega_mesh / omega0,
-            f0=(R1 * J2 * M1 - R2 * J1 * M2) / denom / force,
-            stiffness_cos=tuple(k / k0 for k in k_cos),
-            stiffness_sin=tuple(k / k0 for k in k_sin),
+            zeta=zeta,
+            omega=omega,
+            f0=f0,
+            stiffness_cos=tuple(derived("a stiffness harmonic", k / k0) for k in k_cos),
+            stiffness_sin=tuple(derived("a stiffness harmonic", k / k0) for k in k_sin),
             forcing_cos=forcing(M1_cos, M2_cos, e_cos),
             forcing_sin=forcing(M1_sin, M2_sin, e_sin),
-            scales=PhysicalScales(length=b, time=1.0 / omega0, force=force, mass=m, omega0=omega0),
+            scales=PhysicalScales(length=float(b), time=1.0 / omega0, force=force, mass=m, omega0=omega0),
         )
 
     # ------------------------------------------------------------------ derived quantities

@@ -16,7 +16,11 @@ from dataclasses import dataclass
 
 from . import _validate
 
-__all__ = ["WindowOptions", "window_options"]
+__all__ = ["WindowOptions", "window_options", "MAX_PERIODS"]
+
+# No window is longer than this (10^12 periods would take months at 10^5 periods a second, and
+# larger counts overflow the kernels' step budgets).
+MAX_PERIODS = 10**12
 
 
 @dataclass(frozen=True)
@@ -56,8 +60,8 @@ class WindowOptions:
 
     def __post_init__(self):
         checked = {
-            "transient": _validate.count("transient", self.transient, 0),
-            "periods": _validate.count("periods", self.periods, 1),
+            "transient": _validate.count("transient", self.transient, 0, MAX_PERIODS),
+            "periods": _validate.count("periods", self.periods, 1, MAX_PERIODS),
             "phase": _validate.phase("phase", self.phase),
             "rtol": _validate.rtol("rtol", self.rtol),
             "atol": _validate.positive("atol", self.atol),

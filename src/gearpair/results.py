@@ -65,7 +65,8 @@ class Trajectory:
         min and max of u over each sampled period, found on the dense output (not just at
         step ends), so a contact between Poincaré points is never missed.
     crossings : Crossings
-        Every crossing of u = ±1 from t = 0 on, transient included.
+        Every crossing of u = ±1 from ``crossings_from`` on: t = 0 (the transient included),
+        or for runs longer than ``gearpair.integrate.BLOCK_PERIODS`` periods, the window's start.
     t_end : float
     y_end : ndarray
         Final time and state (u, u').
@@ -90,6 +91,7 @@ class Trajectory:
     window: WindowOptions
     stats: dict = field(default_factory=dict)
     status: Status = Status.SUCCESS
+    crossings_from: float = 0.0
 
     @property
     def message(self) -> str:

@@ -3,14 +3,18 @@
 Each command lives in its own module with ``register(subparsers)``, which adds its parser
 and sets ``run`` (a function of the parsed arguments returning the exit status). Only
 argparse is imported at start-up, so ``gearpair --help`` is instant; numba and the kernels
-load when a command runs. Bad input ends with one line on stderr and exit status 2; a
-solver that fails, with its message and exit status 1.
+load when a command runs.
+
+Exit status: 0 done; 1 a solver failed, found nothing, or a store is damaged (its message on
+stderr); 2 bad input (one line on stderr, nothing written); 128 + the signal when stopped by
+Ctrl-C (130) or SIGTERM (143), with one line saying what is kept and how to go on.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 import warnings
 
@@ -32,27 +36,69 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _one_line_warning(message, category, filename, lineno, file=None, line=None):
-    """Warnings (e.g. a parameter outside a method's assumptions) as one line on stderr."""
-    print(f"gearpair: warning: {' '.join(str(message).split())}", file=sys.stderr)
+class _Warnings:
+    """Warnings as one line each on stderr, each kind said once: a warning that recurs at every
+    point of a sweep (e.g. a negative mesh stiffness) is counted, not repeated."""
+
+    def __init__(self):
+        self.seen: dict[type, int] = {}
+
+    def show(self, message, category, filename, lineno, file=None, line=None):
+        count = self.seen.get(category, 0)
+        self.seen[category] = count + 1
+        if count == 0:
+            print(f"gearpair: warning: {' '.join(str(message).split())}", file=sys.stderr)
+
+    def summary(self) -> None:
+        for category, count in self.seen.items():
+            if count > 1:
+                print(f"gearpair: warning: {count - 1} more {category.__name__} like it were not shown",
+                      file=sys.stderr)
+
+
+def _line(exc) -> str:
+    message = " ".join(str(exc).split())
+    return message if message.startswith("gearpair") else f"gearpair: error: {message}"
 
 
 def main(argv=None) -> int:
+    from ..stopping import Interrupted, stoppable
+
     parser = build_parser()
+    shown = _Warnings()
     try:
         args = parser.parse_args(argv)
         if args.command is None:
             parser.print_help()
             return 2
-        with warnings.catch_warnings():
+        with warnings.catch_warnings(), stoppable():
             # Overflow warnings of a diverging solve would add lines; its message says it all.
             warnings.simplefilter("ignore", RuntimeWarning)
-            warnings.showwarning = _one_line_warning
-            return args.run(args)
+            warnings.simplefilter("always")
+            warnings.showwarning = shown.show
+            try:
+                return args.run(args)
+            finally:
+                shown.summary()
+    except Interrupted as exc:
+        what = {2: "interrupted", 15: "terminated"}.get(exc.signum, f"stopped by signal {exc.signum}")
+        print(f"gearpair: {what}; {exc.progress or 'nothing was written'}", file=sys.stderr)
+        return 128 + exc.signum
+    except KeyboardInterrupt:  # a second Ctrl-C: at once
+        print("gearpair: interrupted at once; a store keeps the units it had finished (--resume)", file=sys.stderr)
+        return 130
     except (UsageError, ValueError, OSError) as exc:
-        message = " ".join(str(exc).split())
-        print(message if message.startswith("gearpair") else f"gearpair: error: {message}", file=sys.stderr)
+        print(_line(exc), file=sys.stderr)
         return 2
-    except RuntimeError as exc:  # a solver that failed (IntegrationError, ShootingError, ...)
+    except RuntimeError as exc:  # a solver that failed, a damaged store, a lost cluster
         print(f"gearpair: {' '.join(str(exc).split())}", file=sys.stderr)
+        return 1
+    except MemoryError:
+        print("gearpair: error: out of memory: ask for fewer points or periods", file=sys.stderr)
+        return 2
+    except Exception as exc:  # a bug: one line, and the traceback on request
+        if os.environ.get("GEARPAIR_DEBUG"):
+            raise
+        print(f"gearpair: internal error: {type(exc).__name__}: {' '.join(str(exc).split())} "
+              "(set GEARPAIR_DEBUG=1 for the traceback, and please report it)", file=sys.stderr)
         return 1

@@ -8,7 +8,8 @@ from __future__ import annotations
 import sys
 
 from ..parameters import PARAMETERS
-from .options import PAPER_FLAGS, UsageError, add_model_options, model_from_args, window_from_args
+from .options import (PAPER_FLAGS, CommandOutputs, UsageError, add_model_options, add_output_options, model_from_args,
+                      window_from_args)
 
 
 def _add_window_options(parser, transient: int, periods: int, u0: bool = True, classify: bool = True) -> None:
@@ -38,13 +39,6 @@ def _add_sweep_options(parser, name: str = "--param", default_points: int = 81) 
     group.add_argument("--points", type=int, default=default_points, help=f"number of values (default {default_points})")
 
 
-def _add_output_options(parser, suffixes: str) -> None:
-    group = parser.add_argument_group("output")
-    group.add_argument("--json", action="store_true", help="print a JSON summary on stdout")
-    group.add_argument("--out", metavar="FILE", help=f"data: {suffixes}")
-    group.add_argument("--plot", metavar="FILE", help="figure: .png, .pdf or .svg")
-
-
 def _add_execution_options(parser) -> None:
     group = parser.add_argument_group("execution")
     group.add_argument("--workers", type=int, default=None,
@@ -52,8 +46,6 @@ def _add_execution_options(parser) -> None:
     group.add_argument("--scheduler", metavar="ADDRESS",
                        help="run the chunks on this Dask distributed scheduler (e.g. tcp://host:8786)")
     group.add_argument("--chunk-size", type=int, default=None, help="grid points per chunk of the store")
-    group.add_argument("--resume", action="store_true",
-                       help="continue the sweep stored in --out (a .zarr store), skipping finished chunks")
     group.add_argument("--no-progress", action="store_true", help="no progress bar even on a terminal")
 
 
@@ -69,9 +61,7 @@ def register(sub) -> None:
     p.add_argument("--lyapunov", action="store_true", help="also both Lyapunov exponents at each value")
     p.add_argument("--blocks", type=int, default=8, help="blocks for the Lyapunov convergence estimate (default 8)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar even on a terminal")
-    p.add_argument("--resume", action="store_true",
-                   help="continue the sweep stored in --out (a .zarr store, written value by value)")
-    _add_output_options(p, ".csv, .nc or .zarr (.zarr: written value by value, resumable)")
+    add_output_options(p, ".csv, .nc or .zarr (.zarr: written value by value, resumable)", resumable=True)
     p.set_defaults(run=run_bifurcation)
 
     p = sub.add_parser(
@@ -81,7 +71,7 @@ def register(sub) -> None:
     add_model_options(p)
     _add_window_options(p, 600, 2000, classify=False)
     p.add_argument("--blocks", type=int, default=8, help="blocks for the convergence estimate (default 8)")
-    _add_output_options(p, ".csv, .nc or .zarr (running estimates)")
+    add_output_options(p, ".csv, .nc or .zarr (running estimates)")
     p.set_defaults(run=run_lyapunov)
 
     p = sub.add_parser(
@@ -98,7 +88,7 @@ def register(sub) -> None:
                    help="grid points along u and u' (default 100 100)")
     _add_window_options(p, 400, 32, u0=False)
     _add_execution_options(p)
-    _add_output_options(p, ".zarr or .nc")
+    add_output_options(p, ".zarr (written chunk by chunk, resumable) or .nc", resumable=True)
     p.set_defaults(run=run_basins)
 
     p = sub.add_parser(
@@ -115,7 +105,7 @@ def register(sub) -> None:
     p.add_argument("--no-lyapunov", action="store_true", help="skip the largest Lyapunov exponent")
     _add_window_options(p, 400, 64)
     _add_execution_options(p)
-    _add_output_options(p, ".zarr or .nc")
+    add_output_options(p, ".zarr (written chunk by chunk, resumable) or .nc", resumable=True)
     p.set_defaults(run=run_map)
 
 
@@ -130,21 +120,12 @@ def _model(args, swept=()):
     return model
 
 
-def _check_outputs(args, kind):
+def _outputs(args, kind) -> CommandOutputs:
     """The --out and --plot files, checked before anything is computed or created; ``kind`` names
     the formats of gearpair.io.files (DIAGRAM, GRID)."""
     from ..io import files
-    from ..plotting.common import check_plot_path
 
-    if args.out is not None:
-        files.check_output(args.out, getattr(files, f"{kind}_SUFFIXES"))
-    if args.plot is not None:
-        check_plot_path(args.plot)
-    if getattr(args, "resume", False):
-        if args.out is None:
-            raise UsageError("gearpair: --resume needs --out STORE.zarr (the store to continue)")
-        if not args.out.lower().endswith(".zarr"):
-            raise UsageError(f"gearpair: --resume needs a .zarr store, got --out {args.out}")
+    return CommandOutputs(args, getattr(files, f"{kind}_SUFFIXES"))
 
 
 def _progress(args, total, label):
@@ -168,10 +149,9 @@ def _check_execution(args):
         _validate.count("--chunk-size", args.chunk_size, 1)
 
 
-def _done(lines, args) -> None:
-    lines += [f"wrote {path}" for path in (args.out, args.plot) if path is not None]
+def _done(lines, args, outputs) -> None:
     if not args.json:
-        print("\n".join(lines))
+        print("\n".join(lines + outputs.written()))
 
 
 # --------------------------------------------------------------------------- commands
@@ -182,30 +162,29 @@ def run_bifurcation(args) -> int:
 
     from ..dynamics.bifurcation import bifurcation_diagram, sweep_values
     from ..dynamics.lyapunov import check_blocks
-    from ..io import bifurcation_document, save_diagram
+    from ..io import bifurcation_document, files
 
     model = _model(args, (args.param,))
     window = window_from_args(args).classifying()
     values = sweep_values(*args.range, args.points, name="--points")
     if args.lyapunov:
         check_blocks(args.blocks, window.periods)
-    _check_outputs(args, "DIAGRAM")
-    zarr_out = args.out is not None and args.out.lower().endswith(".zarr")
+    outputs = _outputs(args, "DIAGRAM")
     with _progress(args, len(values), "bifurcation") as bar:
         diagram = bifurcation_diagram(
             model, args.param, values, u0=args.u0, v0=args.v0, window=window, first_transient=args.first_transient,
-            lyapunov=args.lyapunov, blocks=args.blocks, progress=bar.update, store=args.out if zarr_out else None,
+            lyapunov=args.lyapunov, blocks=args.blocks, progress=bar.update, store=outputs.store,
             resume=args.resume)
-    if args.json:
-        print(json.dumps(bifurcation_document(diagram), indent=1))
-    complete = all(s.ok for s in diagram.status)
-    if args.out is not None and not zarr_out:
-        save_diagram(diagram, args.out)
-    if args.plot is not None:
+
+    def plot(path):
         from ..plotting import plot_bifurcation
 
-        plot_bifurcation(diagram, args.plot)
-    if not complete:
+        plot_bifurcation(diagram, path)
+
+    outputs.finish(write=lambda path: files.write_diagram(diagram, path), plot=plot)
+    if args.json:
+        print(json.dumps(bifurcation_document(diagram), indent=1))
+    if not all(s.ok for s in diagram.status):
         print(f"gearpair: {diagram.message}", file=sys.stderr)
         return 1
     lines = [diagram.message]
@@ -213,7 +192,7 @@ def run_bifurcation(args) -> int:
         a, b = c["between"]
         lines.append(f"  {args.param} between {a:.10g} and {b:.10g}: period {c['from'] or 'none'} -> "
                      f"{c['to'] or 'none (not periodic)'}")
-    _done(lines, args)
+    _done(lines, args, outputs)
     return 0
 
 
@@ -221,27 +200,30 @@ def run_lyapunov(args) -> int:
     import json
 
     from ..dynamics.lyapunov import check_blocks, lyapunov_exponents
-    from ..io import lyapunov_document, save_lyapunov
+    from ..io import files, lyapunov_document
 
     model = _model(args)
     window = window_from_args(args).classifying()
     check_blocks(args.blocks, window.periods)
-    _check_outputs(args, "DIAGRAM")
+    outputs = _outputs(args, "DIAGRAM")
     result = lyapunov_exponents(model, args.u0, args.v0, window=window, blocks=args.blocks)
-    if args.json:
-        print(json.dumps(lyapunov_document(result), indent=1))
     if not result.status.ok:
-        print(f"gearpair: {result.message}", file=sys.stderr)
+        if args.json:
+            print(json.dumps(lyapunov_document(result), indent=1))
+        print(f"gearpair: {result.message}; nothing was written", file=sys.stderr)
         return 1
-    if args.out is not None:
-        save_lyapunov(result, args.out)
-    if args.plot is not None:
+
+    def plot(path):
         from ..plotting import plot_lyapunov
 
-        plot_lyapunov(result, args.plot)
+        plot_lyapunov(result, path)
+
+    outputs.finish(write=lambda path: files.write_lyapunov(result, path), plot=plot)
+    if args.json:
+        print(json.dumps(lyapunov_document(result), indent=1))
     (l1, l2), (e1, e2) = result.exponents, result.error
     _done([f"Ω = {model.omega:.6g}: λ1 = {l1:.6g} ± {e1:.1g}, λ2 = {l2:.6g} ± {e2:.1g} per unit time",
-           f"λ1 + λ2 = {result.sum:.10g} (-2ζ = {-2 * model.zeta:.10g})"], args)
+           f"λ1 + λ2 = {result.sum:.10g} (-2ζ = {-2 * model.zeta:.10g})"], args, outputs)
     return 0
 
 
@@ -257,22 +239,25 @@ def run_basins(args) -> int:
     sweep_values(*args.u_range, args.points[0], name="--points NU")
     sweep_values(*args.v_range, args.points[1], name="--points NV")
     _check_execution(args)
-    _check_outputs(args, "GRID")
+    outputs = _outputs(args, "GRID")
     with _executor(args) as ex:
         basins = basins_of_attraction(
-            model, args.u_range, args.v_range, args.points, window=window, executor=ex, store=args.out,
+            model, args.u_range, args.v_range, args.points, window=window, executor=ex, store=outputs.data,
             resume=args.resume, chunk_size=args.chunk_size, progress=not args.no_progress)
-    if args.json:
-        print(json.dumps(basins_document(basins), indent=1))
-    if args.plot is not None:
+
+    def plot(path):
         from ..plotting import plot_basins
 
-        plot_basins(basins, args.plot)
+        plot_basins(basins, path)
+
+    outputs.finish(plot=plot)
+    if args.json:
+        print(json.dumps(basins_document(basins), indent=1))
     lines = [f"{len(basins.attractors)} attractor(s) on a {len(basins.u0)} x {len(basins.v0)} grid:"]
     for a in basins.attractors:
         what = f"period {a.period}, type {a.type}" if a.period else "not periodic"
         lines.append(f"  {a.label}: {what}, u in [{a.u_min:.4g}, {a.u_max:.4g}]: {100 * a.fraction:.2f} %")
-    _done(lines, args)
+    _done(lines, args, outputs)
     return 0
 
 
@@ -298,23 +283,26 @@ def run_map(args) -> int:
     if not args.no_lyapunov:
         check_blocks(8, window.periods)
     _check_execution(args)
-    _check_outputs(args, "GRID")
+    outputs = _outputs(args, "GRID")
     with _executor(args) as ex:
         pmap = parameter_map(
             model, (args.x_param, xs), (args.y_param, ys), u0=args.u0, v0=args.v0, window=window,
-            lyapunov=not args.no_lyapunov, executor=ex, store=args.out, resume=args.resume,
+            lyapunov=not args.no_lyapunov, executor=ex, store=outputs.data, resume=args.resume,
             chunk_size=args.chunk_size, progress=not args.no_progress)
+
+    def plot(path):
+        from ..plotting import plot_map
+
+        plot_map(pmap, path)
+
+    outputs.finish(plot=plot)
     doc = map_document(pmap)
     if args.json:
         print(json.dumps(doc, indent=1))
-    if args.plot is not None:
-        from ..plotting import plot_map
-
-        plot_map(pmap, args.plot)
     lines = [f"{pmap.period.size} points: " + ", ".join(
         f"{'period ' + k if k != 'not_periodic' else 'not periodic'} {100 * v:.1f} %"
         for k, v in doc["period_fractions"].items())]
     if pmap.lyapunov is not None:
         lines.append(f"λ1 > 0 on {100 * np.mean(pmap.lyapunov > 0):.1f} % of the grid")
-    _done(lines, args)
+    _done(lines, args, outputs)
     return 0

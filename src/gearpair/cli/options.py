@@ -8,8 +8,6 @@ import argparse
 PAPER_FLAGS = ("eps", "mu", "zeta", "f0", "f1", "theta", "omega")
 # simulate's own flags; the window settings (transient ... max_period) come by window_from_args.
 SIMULATE_FLAGS = ("u0", "v0", "samples_per_period", "max_steps")
-# Keys of a config file's [simulate] table that the simulate() keyword spells differently.
-_CONFIG_ALIASES = {"poincare_phase": "phase"}
 
 
 class UsageError(Exception):
@@ -52,11 +50,56 @@ def add_integration_options(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--max-period", type=int, help="largest period n looked for (default 32)")
 
 
-def add_output_options(parser: argparse.ArgumentParser) -> None:
+def add_output_options(parser: argparse.ArgumentParser, data: str = ".csv or .nc (NetCDF)",
+                       resumable: bool = False) -> None:
     group = parser.add_argument_group("output")
     group.add_argument("--json", action="store_true", help="print a JSON document on stdout")
-    group.add_argument("--out", metavar="FILE", help="data file: .csv or .nc (NetCDF)")
+    group.add_argument("--out", metavar="FILE", help=f"data: {data}")
     group.add_argument("--plot", metavar="FILE", help="figure: .png, .pdf or .svg")
+    group.add_argument("--overwrite", action="store_true",
+                       help="replace an existing --out or --plot (only once the new one is complete)")
+    if resumable:
+        group.add_argument("--resume", action="store_true",
+                           help="continue the .zarr store given as --out: its finished parts are verified and kept")
+
+
+class CommandOutputs:
+    """A command's --out and --plot: checked before any work, written and put in place together.
+
+    Nothing is written until :meth:`finish`; a failure there leaves every target as it was.
+    """
+
+    def __init__(self, args, data_suffixes):
+        from ..io.files import PLOT_SUFFIXES
+        from ..output import Outputs
+
+        resume = getattr(args, "resume", False)
+        if resume and args.out is None:
+            raise UsageError("gearpair: --resume needs --out STORE.zarr (the store to continue)")
+        self.outputs = Outputs()
+        self.data = self.outputs.add(args.out, data_suffixes, "--out", overwrite=args.overwrite, resume=resume)
+        self.plot = self.outputs.add(args.plot, PLOT_SUFFIXES, "--plot", overwrite=args.overwrite)
+
+    @property
+    def store(self):
+        """The --out Output when it is a resumable store the computation writes itself, else None."""
+        return self.data if self.data is not None and self.data.store else None
+
+    def finish(self, write=None, plot=None) -> list:
+        """Write the data with ``write(temporary_path)`` (unless it is a store, already in place)
+        and the figure with ``plot(temporary_path)``, then put them in place."""
+        try:
+            if self.data is not None and not self.data.store and write is not None:
+                write(self.data.temporary())
+            if self.plot is not None and plot is not None:
+                plot(self.plot.temporary())
+        except BaseException:
+            self.outputs.discard()
+            raise
+        return self.outputs.commit()
+
+    def written(self) -> list[str]:
+        return [f"wrote {o.path}" for o in (self.data, self.plot) if o is not None]
 
 
 def window_from_args(args, settings=None):
@@ -84,7 +127,7 @@ def model_from_args(args):
             raise UsageError(f"gearpair: --{extra[0]} cannot be combined with --config (edit the file; only --omega may override it)")
         if "omega" in given:
             model = model.replace(omega=given["omega"])
-        return model, {_CONFIG_ALIASES.get(k, k): v for k, v in options.items()}
+        return model, options
     try:
         return preset(args.preset or DEFAULT_PRESET, **given), {}
     except TypeError as exc:  # an override the preset's form does not take

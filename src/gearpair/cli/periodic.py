@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import sys
 
-from .options import UsageError, add_model_options, add_output_options, model_from_args
+from .options import CommandOutputs, UsageError, add_model_options, add_output_options, model_from_args
 
 METHODS = ("exact", "analytic", "linear", "duffing", "pwl")
 
@@ -105,8 +105,7 @@ def _range(args):
 
 def run_response(args) -> int:
     from .. import _validate
-    from ..io import files, response_document, save_response
-    from ..plotting.common import check_plot_path
+    from ..io import files, response_document
     from ..system import check_parameter
 
     parameter, (start, stop) = _range(args)
@@ -119,10 +118,7 @@ def run_response(args) -> int:
         raise UsageError(f"gearpair: --method {args.method} sweeps omega only")
     if args.method == "duffing" and args.alpha is None:
         raise UsageError("gearpair: --method duffing needs --alpha (the cubic coefficient of eq. 26)")
-    if args.out is not None:
-        files.check_output(args.out, files.RESPONSE_SUFFIXES)
-    if args.plot is not None:
-        check_plot_path(args.plot)
+    outputs = CommandOutputs(args, files.RESPONSE_SUFFIXES)
     status = 0
     if args.method == "exact":
         from ..periodic.response import response_diagram
@@ -133,15 +129,20 @@ def run_response(args) -> int:
         from ..periodic import analytic
 
         diagram = analytic.response(model, args.method, start, stop, alpha=args.alpha)
+    if not diagram.branches:
+        print(f"gearpair: no periodic branch found for {parameter} in [{min(start, stop):g}, {max(start, stop):g}]"
+              f" ({diagram.message}); nothing was written", file=sys.stderr)
+        return 1
     if diagram.message.startswith("interrupted"):
         print(f"gearpair: {diagram.message}", file=sys.stderr)
         status = 130
-    if args.out is not None:
-        save_response(diagram, args.out)
-    if args.plot is not None:
+
+    def plot(path):
         from ..plotting import plot_response
 
-        plot_response(diagram, args.plot, args.quantity)
+        plot_response(diagram, path, args.quantity)
+
+    outputs.finish(write=lambda path: files.write_response(diagram, path), plot=plot)
     if args.json:
         print(json.dumps(response_document(diagram)))
     if not args.json:
@@ -149,6 +150,9 @@ def run_response(args) -> int:
             kinds = ", ".join(f"{s.kind} at {s.value:.6g}" for s in b.special_points) or "none"
             print(f"branch {i}: period {b.period}, {len(b)} points, {parameter} in "
                   f"[{b.values.min():.6g}, {b.values.max():.6g}]; special points: {kinds}")
+        if "budget" in diagram.message:
+            print(diagram.message)
+        print("\n".join(outputs.written()))
     return status
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from .options import (SIMULATE_FLAGS, UsageError, add_integration_options, add_model_options,
+from .options import (SIMULATE_FLAGS, CommandOutputs, UsageError, add_integration_options, add_model_options,
                       add_output_options, model_from_args, window_from_args)
 
 
@@ -18,6 +18,7 @@ def register(sub) -> None:
     add_model_options(parser)
     add_integration_options(parser)
     add_output_options(parser)
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar even on a terminal")
     parser.set_defaults(run=run)
 
 
@@ -26,8 +27,7 @@ def run(args) -> int:
 
     from .. import _validate
     from ..integrate import simulate
-    from ..io import files, save_trajectory, simulation_document
-    from ..plotting.common import check_plot_path
+    from ..io import files, simulation_document
     from ..steady import steady_state
 
     model, options = model_from_args(args)
@@ -41,31 +41,30 @@ def run(args) -> int:
     window = window_from_args(args, options)
     if args.plot is not None and samples == 0:
         raise UsageError("gearpair: --plot needs --samples-per-period >= 1")
-    if args.out is not None:
-        files.check_output(args.out, files.TRAJECTORY_SUFFIXES)
-    if args.plot is not None:
-        check_plot_path(args.plot)
-    trajectory = simulate(model, u0, v0, window=window, samples_per_period=samples, max_steps=max_steps)
+    outputs = CommandOutputs(args, files.TRAJECTORY_SUFFIXES)
+    trajectory = simulate(model, u0, v0, window=window, samples_per_period=samples, max_steps=max_steps,
+                          progress=not args.no_progress)
     steady = steady_state(trajectory) if trajectory.status.ok else None
     if not trajectory.status.ok:
         if args.json:
             print(json.dumps(simulation_document(trajectory, steady), indent=1))
         print(f"gearpair: {trajectory.message}", file=sys.stderr)
         return 1
-    if args.out is not None:
-        save_trajectory(trajectory, args.out)
-    if args.plot is not None:
+
+    def plot(path):
         from ..plotting import plot_trajectory
 
-        plot_trajectory(trajectory, args.plot, steady)
+        plot_trajectory(trajectory, path, steady)
+
+    outputs.finish(write=lambda path: files.write_trajectory(trajectory, path), plot=plot)
     if args.json:
         print(json.dumps(simulation_document(trajectory, steady), indent=1))
     else:
-        print(_summary(trajectory, steady, args))
+        print(_summary(trajectory, steady, outputs))
     return 0
 
 
-def _summary(trajectory, steady, args) -> str:
+def _summary(trajectory, steady, outputs) -> str:
     m = trajectory.model
     if steady.periodic:
         what = f"period-{steady.period} motion of type {steady.type.value}"
@@ -77,5 +76,5 @@ def _summary(trajectory, steady, args) -> str:
         f"u_min = {steady.u_min:.10g}, u_max = {steady.u_max:.10g}, amplitude = {steady.amplitude:.10g}",
         f"{trajectory.stats['steps']} steps, {trajectory.stats['crossings']} crossings of u = ±1",
     ]
-    lines += [f"wrote {path}" for path in (args.out, args.plot) if path is not None]
+    lines += outputs.written()
     return "\n".join(lines)

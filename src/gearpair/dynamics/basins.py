@@ -18,7 +18,7 @@ from ..options import WindowOptions, window_options
 from ..results import Attractor, BasinsOfAttraction
 from .bifurcation import sweep_values
 from .grid import ChunkSettings, GridJob, run_grid
-from .stroboscopic import StroboscopicMap
+from .stroboscopic import StroboscopicMap, check_memory
 
 __all__ = ["basins_of_attraction", "identify_attractors"]
 
@@ -113,6 +113,7 @@ def basins_of_attraction(model, u_range=(-3.0, 3.0), v_range=(-1.5, 1.5), points
     us = sweep_values(u_range[0], u_range[1], points[0], name="points along u")
     vs = sweep_values(v_range[0], v_range[1], points[1], name="points along u'")
     match_tol = _validate.positive("match_tol", match_tol)
+    check_memory(us.size * vs.size, window)
     smap = StroboscopicMap(model, window)
     U, V = np.meshgrid(us, vs, indexing="ij")
     N = U.size

@@ -18,10 +18,11 @@ from ..encoding import Status, model_attributes, type_code, type_from_code
 from ..options import WindowOptions, window_options
 from ..results import BifurcationDiagram
 from ..steady import classify_poincare
-from ..stores import VARIABLE_ATTRS, SweepStore
+from ..stopping import check, stoppable
+from ..stores import VARIABLE_ATTRS, SweepStore, as_output
 from ..system import check_parameter, with_parameter
 from .lyapunov import check_blocks, exponents_from_logs
-from .stroboscopic import StroboscopicMap
+from .stroboscopic import StroboscopicMap, check_memory
 
 __all__ = ["bifurcation_diagram", "bifurcation_diagrams", "sweep_values"]
 
@@ -75,8 +76,9 @@ def bifurcation_diagram(model, parameter: str = "omega", values=None, *, start=N
         Blocks for the Lyapunov convergence estimate.
     progress : callable, optional
         Called with the number of values done after each one (e.g. ``Progress.update``).
-    store : path, optional
-        A ``.zarr`` store written value by value (:class:`gearpair.stores.SweepStore`).
+    store : path or Output, optional
+        A ``.zarr`` store written value by value (:class:`gearpair.stores.SweepStore`); a path
+        is checked by :class:`gearpair.output.Output` (nothing may be there unless resuming).
     resume : bool
         Continue the sweep in ``store`` (made with the same arguments): the values flagged done
         are read back, and the sweep goes on from the last one's final state, so the result is
@@ -106,6 +108,7 @@ def bifurcation_diagram(model, parameter: str = "omega", values=None, *, start=N
     blocks = check_blocks(blocks, window.periods) if lyapunov else blocks
     y0 = np.array([_validate.real("u0", u0), _validate.real("v0", v0)])
     y = y0
+    check_memory(values.size, window)
     models = [with_parameter(model, parameter, v) for v in values]  # every value checked before any work
     if resume and store is None:
         raise ValueError("resume needs a store")
@@ -114,23 +117,51 @@ def bifurcation_diagram(model, parameter: str = "omega", values=None, *, start=N
     rows = _Rows(N, window.periods, lyapunov)
     sweep_store = None
     if store is not None:
-        sweep_store = SweepStore(store, _template(rows, parameter, values, models[0], window, first_transient,
-                                                  y0, lyapunov, blocks), resume)
-    message = f"swept {N} values of {parameter}"
+        sweep_store = SweepStore(as_output(store, (".zarr",), resume=resume),
+                                 _template(rows, parameter, values, models[0], window, first_transient, y0, lyapunov,
+                                           blocks))
     done = N
     begin = 0
     if sweep_store is not None:
         begin = sweep_store.done
         for i in range(begin):
             rows.set(i, sweep_store.read(i))
-            if not rows.status[i].ok:
-                message = f"stopped at {parameter} = {values[i]:.10g}: {rows.status[i].value}"
-                done, begin = i + 1, N
+            if not rows.status[i].ok:  # the stored sweep ended there: nothing more to compute
+                rows.message = f"stopped at {parameter} = {values[i]:.10g}: {rows.status[i].value}"
+                done = begin = i + 1
                 break
-        if 0 < begin < N:
+        if 0 < begin < done:
             y = rows.final[begin - 1].copy()
-        if progress is not None and 0 < begin < N:
-            progress(begin)  # values read back from the store count as done
+            if progress is not None:
+                progress(begin)  # values read back from the store count as done
+    if begin < done:
+        with stoppable():
+            done = _sweep(models, values, parameter, begin, y, window, first_transient, lyapunov, blocks, rows,
+                          sweep_store, progress)
+    message = rows.message or f"swept {N} values of {parameter}"
+
+    def cut(a):
+        return None if a is None else a[:done]
+
+    return BifurcationDiagram(
+        model=models[0], parameter=parameter, values=values[:done], poincare=cut(rows.poincare),
+        period=cut(rows.period), types=tuple(rows.types[:done]), u_max=cut(rows.u_max), u_min=cut(rows.u_min),
+        deviation=cut(rows.deviation), final_states=cut(rows.final), status=tuple(rows.status[:done]),
+        lyapunov=cut(rows.lyapunov), lyapunov_error=cut(rows.lyapunov_error), u0=float(y0[0]), v0=float(y0[1]),
+        first_transient=first_transient, window=window, message=message)
+
+
+def _sweep(models, values, parameter, begin, y, window, first_transient, lyapunov, blocks, rows, sweep_store,
+           progress) -> int:
+    """Values begin.. of the sweep into ``rows`` (and the store); returns how many values are done."""
+    N = len(models)
+
+    def stored(i):
+        if sweep_store is None:
+            return f"{i} of {N} values were swept; nothing was stored (give a .zarr store to keep them)"
+        return (f"{i} of {N} values are stored in {sweep_store.path}: run the same command with --resume "
+                "to continue")
+
     for i in range(begin, N):
         m = models[i]
         w = StroboscopicMap(m, window).window(y[0], y[1], transient=first_transient if i == 0 else None,
@@ -147,22 +178,15 @@ def bifurcation_diagram(model, parameter: str = "omega", values=None, *, start=N
         if sweep_store is not None:
             sweep_store.write(i, rows.stored(i))
         if not w.status.ok:
-            message = f"stopped at {parameter} = {values[i]:.10g}: {w.status.value}"
-            done = i + 1
-            break
+            rows.message = f"stopped at {parameter} = {values[i]:.10g}: {w.status.value}"
+            return i + 1
         y = w.y_end
         if progress is not None:
             progress(1)
-
-    def cut(a):
-        return None if a is None else a[:done]
-
-    return BifurcationDiagram(
-        model=models[0], parameter=parameter, values=values[:done], poincare=cut(rows.poincare),
-        period=cut(rows.period), types=tuple(rows.types[:done]), u_max=cut(rows.u_max), u_min=cut(rows.u_min),
-        deviation=cut(rows.deviation), final_states=cut(rows.final), status=tuple(rows.status[:done]),
-        lyapunov=cut(rows.lyapunov), lyapunov_error=cut(rows.lyapunov_error), u0=float(y0[0]), v0=float(y0[1]),
-        first_transient=first_transient, window=window, message=message)
+        check(lambda: stored(i + 1))
+    if sweep_store is not None:
+        sweep_store.finish()
+    return N
 
 
 class _Rows:
@@ -179,6 +203,7 @@ class _Rows:
         self.lyapunov_error = np.full((N, 2), np.nan) if lyapunov else None
         self.types = [None] * N
         self.status = [Status.SUCCESS] * N
+        self.message = ""  # why the sweep stopped early, if it did
 
     def update(self, i: int, row: dict) -> None:
         self.status[i] = row["status"]
@@ -228,7 +253,10 @@ def _template(rows: _Rows, parameter, values, model, window, first_transient, y0
         dtype = np.asarray(value).dtype
         fill = 0 if np.issubdtype(dtype, np.integer) else np.nan
         data[name] = (dims, np.full(shape, fill, dtype=dtype), VARIABLE_ATTRS.get(name, {}))
-    data["done"] = ("point", np.zeros(N, dtype=np.int8))
+    names = list(data)
+    data["done"] = ("point", np.zeros(N, dtype=np.int8), {"long_name": "1 when the value is stored and verified"})
+    data["digest"] = (("point", "variable"), np.zeros((N, len(names)), dtype=np.uint64),
+                      {"long_name": "blake2b-64 of each variable at the value", "variables": " ".join(names)})
     attrs = model_attributes(model) | window.as_dict() | {
         "parameter": parameter, "u0": float(y0[0]), "v0": float(y0[1]), "first_transient": first_transient,
         "sweep_fingerprint": h.hexdigest()}

@@ -15,7 +15,6 @@ from __future__ import annotations
 import hashlib
 import math
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
@@ -25,7 +24,8 @@ from .._kernels.contract import OMEGA, SUCCESS, TYPE_NONE
 from .._kernels.window import batch_kernel
 from ..encoding import NOT_PERIODIC
 from ..options import WindowOptions
-from ..stores import VARIABLE_ATTRS, GridStore, chunk_flags
+from ..stopping import check, stoppable
+from ..stores import VARIABLE_ATTRS, GridStore, as_output
 
 __all__ = ["GridJob", "ChunkSettings", "ChunkTask", "compute_chunk", "run_grid", "DEFAULT_CHUNK_POINTS"]
 
@@ -192,8 +192,14 @@ def template(job: GridJob, rows: int):
         fill = 0 if np.issubdtype(dtype, np.integer) else np.nan
         data[name] = ((a, b) + trailing, np.full(shape, fill, dtype=dtype), VARIABLE_ATTRS.get(name, {}))
         encoding[name] = {"chunks": (rows, n2) + tuple(size[d] for d in trailing)}
-    data["chunk_done"] = chunk_flags(n1, rows, a)
+    n_chunks = math.ceil(n1 / rows)
+    data["chunk_done"] = ("chunk", np.zeros(n_chunks, dtype=np.int8),
+                          {"long_name": f"1 when rows [k*{rows}, (k+1)*{rows}) of {a} are stored and verified"})
+    data["chunk_digest"] = (("chunk", "variable"), np.zeros((n_chunks, len(_variables(job))), dtype=np.uint64),
+                            {"long_name": "blake2b-64 of each variable's rows of the chunk",
+                             "variables": " ".join(_variables(job))})
     encoding["chunk_done"] = {"chunks": (1,)}
+    encoding["chunk_digest"] = {"chunks": (1, len(_variables(job)))}
     attrs = dict(job.attrs) | job.settings.window.as_dict() | {"job_fingerprint": job.fingerprint()}
     return xr.Dataset(data, coords={a: av, b: bv}, attrs=attrs), encoding
 
@@ -207,12 +213,12 @@ def run_grid(job: GridJob, executor=None, *, store=None, resume: bool = False, c
     job : GridJob
     executor : SerialExecutor, ThreadExecutor or DaskExecutor, optional
         Default: threads on all cores, closed at the end.
-    store : path, optional
+    store : path or Output, optional
         ``.zarr``: written chunk by chunk, resumable; ``.nc``: written at the end. None: in
-        memory only.
+        memory only. A path is checked by :class:`gearpair.output.Output` (nothing may be there).
     resume : bool
         Continue the store at ``store`` (made for this same job), computing only the chunks
-        not flagged done. Without it an existing store is refused, never overwritten.
+        not flagged done, after verifying the ones that are (:mod:`gearpair.stores`).
     chunk_size : int, optional
         Points per chunk, rounded down to whole rows (at least one row); default 256.
     progress : bool
@@ -235,17 +241,12 @@ def run_grid(job: GridJob, executor=None, *, store=None, resume: bool = False, c
     if chunk_size is not None:
         _validate.count("chunk_size", chunk_size, 1)
     rows = max(1, (chunk_size or DEFAULT_CHUNK_POINTS) // n2)
-    path = Path(store) if store is not None else None
-    zarr_store = path is not None and path.suffix.lower() == ".zarr"
-    if path is not None and path.suffix.lower() not in (".zarr", ".nc"):
-        raise ValueError(f"store must end in .zarr or .nc, got {str(path)!r}")
-    if resume and not zarr_store:
-        raise ValueError(f"--resume needs a .zarr store, got {str(path)!r}")
-    if path is not None and not zarr_store and path.exists():
-        raise ValueError(f"store {str(path)!r} exists: remove it first")
+    output = as_output(store, (".zarr", ".nc"), resume=resume) if store is not None else None
+    if resume and output is None:
+        raise ValueError("resume needs a store")
 
     ds, encoding = template(job, rows)
-    grid_store = GridStore(path, ds, encoding, rows, resume) if zarr_store else None
+    grid_store = GridStore(output, ds, encoding, rows) if output is not None and output.store else None
     if grid_store is not None:
         rows = grid_store.rows  # the store's chunking, whatever chunk_size says now
         done = grid_store.done
@@ -259,7 +260,14 @@ def run_grid(job: GridJob, executor=None, *, store=None, resume: bool = False, c
     todo = [k for k in range(done.size) if not done[k]]
     bar = Progress(n1 * n2, label, enabled=None if progress else False)
     bar.skip(sum(n2 * (chunk_rows(k)[1] - chunk_rows(k)[0]) for k in range(done.size) if done[k]))
-    with bar:
+
+    def stored():
+        if grid_store is None:
+            return "nothing was stored (give a .zarr store to keep finished chunks)"
+        return (f"{int(done.sum())} of {done.size} chunks are stored in {grid_store.path}: run the same command "
+                "with --resume to continue")
+
+    with stoppable(), bar:
         tasks = ((k, job.task(chunk_rows(k)[0] * n2, chunk_rows(k)[1] * n2)) for k in todo)
         for k, result in executor.map_chunks(compute_chunk, tasks):
             r0, r1 = chunk_rows(k)
@@ -271,11 +279,15 @@ def run_grid(job: GridJob, executor=None, *, store=None, resume: bool = False, c
             bar.update(n2 * (r1 - r0))
             if on_chunk is not None:
                 on_chunk(k)
+            check(stored)
     if grid_store is not None:
+        grid_store.finish()
         return grid_store.load()
     for name, values in memory.items():
         ds[name] = (ds[name].dims, values, ds[name].attrs)
     ds["chunk_done"][:] = 1
-    if path is not None:
-        ds.to_netcdf(path, engine="scipy")
+    if output is not None:
+        with output.writing() as temp:
+            ds.drop_vars("chunk_digest").to_netcdf(temp, engine="scipy")
+        output.commit()
     return ds

@@ -17,7 +17,7 @@ import numpy as np
 from .. import _validate
 from ..options import WindowOptions, window_options
 from ..results import LyapunovExponents
-from .stroboscopic import StroboscopicMap
+from .stroboscopic import StroboscopicMap, check_memory
 
 __all__ = ["lyapunov_exponents", "exponents_from_logs", "check_blocks"]
 
@@ -78,6 +78,7 @@ def lyapunov_exponents(model, u0: float = 0.0, v0: float = 0.0, *, window: Windo
     """
     window = window_options(window, dict(transient=600, periods=2000), **settings).classifying()
     blocks = check_blocks(blocks, window.periods)
+    check_memory(3, window)
     u0 = _validate.real("u0", u0)
     v0 = _validate.real("v0", v0)
     run = StroboscopicMap(model, window).window(u0, v0, variational=True)

@@ -20,7 +20,7 @@ from ..results import ParameterMap, Trajectory
 from ..system import check_parameter, with_parameter
 from .grid import ChunkSettings, GridJob, run_grid
 from .lyapunov import check_blocks
-from .stroboscopic import StroboscopicMap
+from .stroboscopic import StroboscopicMap, check_memory
 
 __all__ = ["parameter_map", "IntervalSection", "interval_section"]
 
@@ -62,6 +62,7 @@ def parameter_map(model, x, y, *, u0: float = 0.0, v0: float = 0.0, window: Wind
         if not np.all(np.isfinite(v)):
             raise ValueError(f"the values of {name} must be finite, got {v[~np.isfinite(v)][0]!r}")
     keep = min(_validate.count("keep", keep, 1), window.periods)
+    check_memory(xv.size * yv.size, window, kept=keep)
     blocks = check_blocks(blocks, window.periods) if lyapunov else 0
     y0 = np.array([_validate.real("u0", u0), _validate.real("v0", v0)])
     smaps = [StroboscopicMap(with_parameter(with_parameter(model, xn, a), yn, b), window) for a in xv for b in yv]

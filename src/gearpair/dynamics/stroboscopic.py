@@ -21,7 +21,17 @@ from ..model import GearPair
 from ..options import WindowOptions, window_options
 from ..system import kernel_inputs
 
-__all__ = ["StroboscopicMap", "Window"]
+__all__ = ["StroboscopicMap", "Window", "check_memory"]
+
+
+def check_memory(points: int, window: WindowOptions, kept: int | None = None) -> None:
+    """Refuse, before anything is allocated, windows of ``points`` points that would not fit in
+    memory: ``kept`` Poincaré points each (default all the sampled ones) and, in the kernel, a
+    record of every period of one window."""
+    kept = window.periods if kept is None else kept
+    _validate.memory(f"{points} windows of {kept} Poincaré points", points * (kept * 16 + 96))
+    _validate.memory(f"a window of {window.transient + window.periods} periods",
+                     (window.transient + window.periods) * 48)
 
 
 @dataclass(frozen=True)

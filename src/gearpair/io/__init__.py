@@ -5,8 +5,10 @@ Both take result objects as they are and write them as :mod:`gearpair.encoding` 
 
 from .documents import (basins_document, bifurcation_document, lyapunov_document, map_document, orbit_document,
                         response_document, simulation_document)
-from .files import check_output, diagram_dataset, save_diagram, save_lyapunov, save_response, save_trajectory
+from .files import (diagram_dataset, save_diagram, save_lyapunov, save_response, save_trajectory, write_diagram,
+                    write_lyapunov, write_response, write_trajectory)
 
 __all__ = ["simulation_document", "orbit_document", "response_document", "bifurcation_document",
-           "lyapunov_document", "basins_document", "map_document", "check_output", "save_trajectory",
-           "save_response", "save_diagram", "diagram_dataset", "save_lyapunov"]
+           "lyapunov_document", "basins_document", "map_document", "save_trajectory", "save_response",
+           "save_diagram", "diagram_dataset", "save_lyapunov", "write_trajectory", "write_response", "write_diagram",
+           "write_lyapunov"]

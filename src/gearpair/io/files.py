@@ -1,45 +1,35 @@
 """Data files of the results: CSV tables, NetCDF and Zarr datasets.
 
-One check for every output (:func:`check_output`: known suffix, existing writable folder),
-made before any work. Motion types, periods and statuses are written as
-:mod:`gearpair.encoding` says: codes with flag attributes in NetCDF/Zarr, names in CSV (an
-empty field for none).
+``write_*`` functions write a result to a path as it is; ``save_*`` functions go through the
+output layer (:class:`gearpair.output.Output`: checked first, nothing replaced unless
+``overwrite``, written under a temporary name and renamed into place when complete). The command
+line checks all its outputs before computing, writes them with ``write_*`` to their temporaries
+and puts them in place together. Motion types, periods and statuses are written as
+:mod:`gearpair.encoding` says: codes with flag attributes in NetCDF/Zarr, names in CSV (an empty
+field for none).
 """
 
 from __future__ import annotations
 
 import csv
 import math
-import os
 from pathlib import Path
 
 import numpy as np
 
 from ..encoding import PERIOD_ATTRS, STATUS_ATTRS, TYPE_ATTRS, model_attributes, status_codes, type_codes, type_name
+from ..output import Output
 from ..results import BifurcationDiagram, LyapunovExponents, Trajectory
 
 __all__ = ["TRAJECTORY_SUFFIXES", "RESPONSE_SUFFIXES", "DIAGRAM_SUFFIXES", "GRID_SUFFIXES", "PLOT_SUFFIXES",
-           "check_output", "save_trajectory", "save_response", "save_diagram", "diagram_dataset", "save_lyapunov"]
+           "write_trajectory", "write_response", "write_diagram", "write_lyapunov", "diagram_dataset",
+           "save_trajectory", "save_response", "save_diagram", "save_lyapunov"]
 
 TRAJECTORY_SUFFIXES = (".csv", ".nc")
 RESPONSE_SUFFIXES = (".csv", ".nc")
 DIAGRAM_SUFFIXES = (".csv", ".nc", ".zarr")
 GRID_SUFFIXES = (".zarr", ".nc")
 PLOT_SUFFIXES = (".png", ".pdf", ".svg")
-
-
-def check_output(path, suffixes, option: str = "--out") -> Path:
-    """Refuse, before any work, an output whose format is unknown or whose folder does not exist
-    or cannot be written."""
-    path = Path(path)
-    if path.suffix.lower() not in suffixes:
-        raise ValueError(f"{option} must end in {', '.join(suffixes)}, got {str(path)!r}")
-    folder = path.parent if str(path.parent) else Path(".")
-    if not folder.is_dir():
-        raise ValueError(f"{option} must be in an existing folder, got {str(path)!r}")
-    if not os.access(folder, os.W_OK):
-        raise ValueError(f"{option} must be in a writable folder, got {str(path)!r}")
-    return path
 
 
 def _write_csv(path: Path, header, rows) -> Path:
@@ -58,6 +48,14 @@ def _write_dataset(ds, path: Path) -> Path:
     return path
 
 
+def _save(write, result, path, suffixes, overwrite: bool) -> Path:
+    """``write(result, temporary)`` through the output layer, then in place."""
+    out = Output(path, suffixes, "path", overwrite=overwrite)
+    with out.writing() as temp:
+        write(result, temp)
+    return out.commit()
+
+
 # --------------------------------------------------------------------------- trajectories
 
 
@@ -73,7 +71,7 @@ def _columns(trajectory: Trajectory) -> dict[str, np.ndarray]:
     return cols
 
 
-def save_trajectory(trajectory: Trajectory, path) -> Path:
+def write_trajectory(trajectory: Trajectory, path) -> Path:
     """Write the window's samples (and, in NetCDF, the Poincaré points and crossings).
 
     CSV: one row per dense sample, columns t, u, v (and t_s, x_m, mesh_force_N for a
@@ -81,7 +79,7 @@ def save_trajectory(trajectory: Trajectory, path) -> Path:
     ``poincare_t``, ``poincare_u``, ``poincare_v``, ``crossing_t``, ``crossing_boundary``,
     ``crossing_v`` and the model's parameters and window settings as global attributes.
     """
-    path = check_output(path, TRAJECTORY_SUFFIXES)
+    path = Path(path)
     cols = _columns(trajectory)
     if path.suffix.lower() == ".csv":
         return _write_csv(path, cols, zip(*(c.tolist() for c in cols.values())))
@@ -113,13 +111,13 @@ _RESPONSE_HEADER = ("branch", "period", "method", "{parameter}", "u_max", "u_min
                     "abs_multiplier_1", "abs_multiplier_2", "u0", "v0")
 
 
-def save_response(diagram, path) -> Path:
+def write_response(diagram, path) -> Path:
     """Write a response diagram's branches, one row per point (CSV) or as NetCDF variables.
 
     Columns: branch, period, method, the parameter, u_max, u_min, amplitude, type, stable,
     |multiplier 1|, |multiplier 2|, u0, v0.
     """
-    path = check_output(path, RESPONSE_SUFFIXES)
+    path = Path(path)
     columns = {name.format(parameter=diagram.parameter): [] for name in _RESPONSE_HEADER}
     for i, b in enumerate(diagram.branches):
         mods = np.abs(b.multipliers) if b.multipliers.shape[1] else np.full((len(b), 2), np.nan)
@@ -180,9 +178,9 @@ def diagram_dataset(diagram: BifurcationDiagram):
     return xr.Dataset(data, coords={diagram.parameter: ("point", diagram.values)}, attrs=attrs)
 
 
-def save_diagram(diagram: BifurcationDiagram, path) -> Path:
+def write_diagram(diagram: BifurcationDiagram, path) -> Path:
     """Write the diagram: ``.csv`` one row per Poincaré point, ``.nc`` / ``.zarr`` the dataset."""
-    path = check_output(path, DIAGRAM_SUFFIXES)
+    path = Path(path)
     if path.suffix.lower() == ".csv":
         rows = ([repr(float(diagram.values[i])), k, repr(float(u)), repr(float(v)), int(diagram.period[i]),
                  type_name(diagram.types[i]) or "", repr(float(diagram.u_max[i])), repr(float(diagram.u_min[i]))]
@@ -194,9 +192,9 @@ def save_diagram(diagram: BifurcationDiagram, path) -> Path:
 # --------------------------------------------------------------------------- Lyapunov exponents
 
 
-def save_lyapunov(result: LyapunovExponents, path) -> Path:
+def write_lyapunov(result: LyapunovExponents, path) -> Path:
     """Write the running estimates: one row (or entry) per sampled period."""
-    path = check_output(path, DIAGRAM_SUFFIXES)
+    path = Path(path)
     k = np.arange(1, result.window.periods + 1)
     if path.suffix.lower() == ".csv":
         rows = ([int(row[0])] + [repr(float(x)) for x in row[1:]]
@@ -212,3 +210,23 @@ def save_lyapunov(result: LyapunovExponents, path) -> Path:
         attrs=model_attributes(result.model) | result.window.as_dict() | {
             "exponents": result.exponents, "error": result.error, "blocks": result.blocks})
     return _write_dataset(ds, path)
+
+
+def save_trajectory(trajectory: Trajectory, path, *, overwrite: bool = False) -> Path:
+    """:func:`write_trajectory` through the output layer (``.csv`` or ``.nc``)."""
+    return _save(write_trajectory, trajectory, path, TRAJECTORY_SUFFIXES, overwrite)
+
+
+def save_response(diagram, path, *, overwrite: bool = False) -> Path:
+    """:func:`write_response` through the output layer (``.csv`` or ``.nc``)."""
+    return _save(write_response, diagram, path, RESPONSE_SUFFIXES, overwrite)
+
+
+def save_diagram(diagram: BifurcationDiagram, path, *, overwrite: bool = False) -> Path:
+    """:func:`write_diagram` through the output layer (``.csv``, ``.nc`` or ``.zarr``)."""
+    return _save(write_diagram, diagram, path, DIAGRAM_SUFFIXES, overwrite)
+
+
+def save_lyapunov(result: LyapunovExponents, path, *, overwrite: bool = False) -> Path:
+    """:func:`write_lyapunov` through the output layer (``.csv``, ``.nc`` or ``.zarr``)."""
+    return _save(write_lyapunov, result, path, DIAGRAM_SUFFIXES, overwrite)

@@ -4,13 +4,18 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..io.files import PLOT_SUFFIXES, check_output
+from ..io.files import PLOT_SUFFIXES
 from ..parameters import SYMBOLS as LABELS
 
 
 def check_plot_path(path) -> Path:
-    """Refuse a plot file name matplotlib cannot write, before any work is done."""
-    return check_output(path, PLOT_SUFFIXES, "--plot")
+    """Refuse a plot file name matplotlib cannot write (format by suffix, existing folder)."""
+    path = Path(path)
+    if path.suffix.lower() not in PLOT_SUFFIXES:
+        raise ValueError(f"--plot must end in {', '.join(PLOT_SUFFIXES)}, got {str(path)!r}")
+    if not path.parent.is_dir():
+        raise ValueError(f"--plot must be in an existing folder, got {str(path)!r}")
+    return path
 
 
 def pyplot():
