@@ -201,3 +201,55 @@ def test_response_bad_ranges(capsys, tmp_path, argv, word):
     assert code == 2 and out == ""
     assert len(err.strip().splitlines()) == 1 and word in err
     assert not plot.exists()
+
+
+def test_a_warning_repeated_at_every_value_is_said_once(capsys):
+    # eps > 0.5 makes w(t) = 1 + 2 eps cos(Omega t) negative: every model of the sweep warns.
+    code, out, err = run(capsys, "bifurcation", "--param", "eps", "--range", "0.55", "0.6", "--points", "5",
+                         "--transient", "5", "--periods", "4", "--preset", "fig5")
+    assert code == 0, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 2 and "mesh stiffness w(t) reaches a minimum" in lines[0]
+    assert "4 more StiffnessWarning like it were not shown" in lines[1]
+
+
+def test_a_response_diagram_that_finds_nothing_says_so_and_exits_1(capsys, monkeypatch, tmp_path):
+    import gearpair.periodic.response as response
+    from gearpair.results import ResponseDiagram
+
+    def nothing(model, start, stop, **kw):
+        return ResponseDiagram(model, "omega", start, stop, (), "exact", None, "0 branches from 9 seeds")
+
+    monkeypatch.setattr(response, "response_diagram", nothing)
+    out_file = tmp_path / "r.csv"
+    code, out, err = run(capsys, "response", "--omega-range", "0.3", "0.4", "--out", str(out_file))
+    assert code == 1 and out == ""
+    assert err.startswith("gearpair: no periodic branch found for omega in [0.3, 0.4]") and err.count("\n") == 1
+    assert not out_file.exists()
+
+
+def test_outputs_appear_together_or_not_at_all(capsys, tmp_path, monkeypatch):
+    # The figure fails to draw after the data was written to its temporary: neither appears,
+    # and the file that was there is untouched.
+    import gearpair.plotting
+
+    (tmp_path / "o.csv").write_text("mine")
+
+    def broken(*args, **kwargs):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(gearpair.plotting, "plot_trajectory", broken)
+    code, out, err = run(capsys, "simulate", *FAST, "--out", str(tmp_path / "o.csv"), "--plot",
+                         str(tmp_path / "p.png"), "--overwrite")
+    assert code == 2 and "disk full" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["o.csv"] and (tmp_path / "o.csv").read_text() == "mine"
+
+
+def test_overwrite_replaces_a_file_only_once_the_new_one_is_complete(capsys, tmp_path):
+    target = tmp_path / "o.csv"
+    target.write_text("old")
+    code, _, err = run(capsys, "simulate", *FAST, "--out", str(target))
+    assert code == 2 and "exists: pass --overwrite" in err and target.read_text() == "old"
+    code, _, err = run(capsys, "simulate", *FAST, "--out", str(target), "--overwrite")
+    assert code == 0, err
+    assert target.read_text().startswith("t,u,v") and sorted(p.name for p in tmp_path.iterdir()) == ["o.csv"]

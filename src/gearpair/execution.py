@@ -273,28 +273,35 @@ class DaskExecutor(SerialExecutor):
         last_look = last_seen
         while futures:
             ready = [f for f in futures if f.done()]
-            if not ready:
-                time.sleep(_WAIT)
-                now = time.monotonic()
-                if now - last_look >= _POLL:
-                    last_look = now
-                    if self._workers_alive():
-                        last_seen = now
-                    elif now - last_seen >= self.lost_after:
-                        raise ClusterLost(f"no Dask worker has been alive for {self.lost_after:g} s; the chunks "
-                                          "already stored are kept: run again with --resume once workers are back")
-                continue
+            got = False
             for fut in ready:
-                index = futures.pop(fut)
                 try:
-                    result = fut.result()
+                    # A finished task whose data lived on a worker that died is computed again:
+                    # its result may then wait for a worker, so it is waited for a little only.
+                    result = fut.result(timeout=_POLL)
+                except TimeoutError:
+                    continue
                 except Exception as exc:  # noqa: BLE001 - a lost scheduler cancels every future
                     if type(exc).__name__ in ("CancelledError", "FutureCancelledError", "CommClosedError"):
                         raise ClusterLost(f"lost the Dask scheduler ({type(exc).__name__}); the chunks already "
                                           "stored are kept: run again with --resume") from None
                     raise
+                got = True
+                index = futures.pop(fut)
                 submit()
                 yield index, result
+            if got:
+                continue
+            if not ready:
+                time.sleep(_WAIT)
+            now = time.monotonic()
+            if now - last_look >= _POLL:
+                last_look = now
+                if self._workers_alive():
+                    last_seen = now
+                elif now - last_seen >= self.lost_after:
+                    raise ClusterLost(f"no Dask worker has been alive for {self.lost_after:g} s; the chunks "
+                                      "already stored are kept: run again with --resume once workers are back")
 
     def _workers_alive(self) -> bool:
         try:

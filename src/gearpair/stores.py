@@ -61,6 +61,7 @@ class _Store:
 
     done_name = "done"
     digest_name = "digest"
+    unit = "value"
 
     def __init__(self, output: Output, template, encoding, fingerprint_key: str, what: str):
         import zarr
@@ -107,8 +108,8 @@ class _Store:
             except Exception as exc:  # noqa: BLE001 - a truncated chunk fails to decode
                 bad = [f"unreadable: {type(exc).__name__}"]
             if bad:
-                warnings.warn(f"store {self.path}: unit {k} did not verify ({', '.join(bad)}); it is computed again",
-                              StoreWarning, stacklevel=3)
+                warnings.warn(f"store {self.path}: {self.unit} {k} did not verify ({', '.join(bad)}); "
+                              "it is computed again", StoreWarning, stacklevel=3)
                 done[k] = False
                 self.group[self.done_name][k] = 0
         return done
@@ -135,6 +136,7 @@ class GridStore(_Store):
 
     done_name = "chunk_done"
     digest_name = "chunk_digest"
+    unit = "chunk"
 
     def __init__(self, output: Output, template, encoding, rows: int):
         if not output.resume:

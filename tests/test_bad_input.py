@@ -1,0 +1,362 @@
+"""Bad input, across every command and the Python API: refused in one line, nothing written or changed.
+
+Each command-line case runs in a folder that already holds a file, a figure, a folder of the
+user's and a finished gearpair store under the names a careless command could destroy; after the
+refusal every one of them must be as it was, and nothing new may appear. The exit status is 2 for
+bad input (1 only where the input is fine but the work cannot be done).
+"""
+
+import hashlib
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from gearpair.cli import main
+
+NAN = "nan"
+
+CLI_CASES = [
+    # ---------------------------------------------------------------- the command line itself
+    ([], "usage"),
+    (["bogus"], "invalid choice: 'bogus'"),
+    (["--bogus"], "unrecognized arguments"),
+    (["presets", "--bogus"], "unrecognized arguments"),
+    # ---------------------------------------------------------------- simulate: the window
+    (["simulate", "--periods", "-1"], "periods must be an integer in 1..1000000000000, got -1"),
+    (["simulate", "--periods", "0"], "periods must be an integer in 1..1000000000000, got 0"),
+    (["simulate", "--periods", "2.5"], "invalid int value: '2.5'"),
+    (["simulate", "--transient", "-5"], "transient must be an integer in 0..1000000000000, got -5"),
+    (["simulate", "--transient", "1e17"], "invalid int value: '1e17'"),
+    (["simulate", "--transient", "100000000000000000"], "transient must be an integer in 0..1000000000000"),
+    (["simulate", "--phase", "7"], "phase must be in [0, 2π), got 7.0"),
+    (["simulate", "--phase", "-0.1"], "phase must be in [0, 2π), got -0.1"),
+    (["simulate", "--phase", NAN], "phase must be in [0, 2π), got nan"),
+    (["simulate", "--rtol", "0"], "rtol must be finite and in [1e-14, 1), got 0.0"),
+    (["simulate", "--rtol", "10"], "rtol must be finite and in [1e-14, 1), got 10.0"),
+    (["simulate", "--rtol", NAN], "rtol must be finite and in [1e-14, 1), got nan"),
+    (["simulate", "--atol", "0"], "atol must be finite and > 0, got 0.0"),
+    (["simulate", "--atol", "-1"], "atol must be finite and > 0, got -1.0"),
+    (["simulate", "--tol", "0"], "tol must be finite and > 0, got 0.0"),
+    (["simulate", "--max-period", "0"], "max_period must be an integer in 1..64, got 0"),
+    (["simulate", "--max-period", "65"], "max_period must be an integer in 1..64, got 65"),
+    (["simulate", "--samples-per-period", "-1"], "--samples-per-period must be an integer >= 0, got -1"),
+    (["simulate", "--max-steps", "0"], "--max-steps must be an integer >= 1, got 0"),
+    (["simulate", "--u0", NAN], "--u0 must be finite, got nan"),
+    (["simulate", "--u0", "inf"], "--u0 must be finite, got inf"),
+    (["simulate", "--v0", "abc"], "invalid float value: 'abc'"),
+    (["simulate", "--periods", "10000000", "--samples-per-period", "100000"], "GiB of memory"),
+    # ---------------------------------------------------------------- simulate: the model
+    (["simulate", "--omega", "0"], "omega must be finite and > 0, got 0.0"),
+    (["simulate", "--omega", "-1"], "omega must be finite and > 0, got -1.0"),
+    (["simulate", "--omega", NAN], "omega must be finite and > 0, got nan"),
+    (["simulate", "--mu", "-1"], "mu must be finite and >= 0, got -1.0"),
+    (["simulate", "--zeta", "-0.1"], "zeta must be finite and >= 0, got -0.1"),
+    (["simulate", "--mu", "0.5", "--zeta", "0.1"], "exactly one of mu and zeta"),
+    (["simulate", "--eps", "-0.1"], "eps must be finite and >= 0, got -0.1"),
+    (["simulate", "--f1", "inf"], "f1 must be finite, got inf"),
+    (["simulate", "--preset", "nope"], "unknown preset 'nope'"),
+    (["simulate", "--preset", "fig7a", "--eps", "0.1"], "unknown override(s) eps for preset 'fig7a'"),
+    (["simulate", "--config", "missing.toml"], "missing.toml: file not found"),
+    (["simulate", "--config", "bad.toml", "--preset", "fig5"], "--config and --preset cannot be combined"),
+    (["simulate", "--config", "model.toml", "--f0", "0.2"], "--f0 cannot be combined with --config"),
+    # ---------------------------------------------------------------- simulate: the outputs
+    (["simulate", "--out", "x.txt"], "--out must end in .csv, .nc, got 'x.txt'"),
+    (["simulate", "--plot", "x.txt"], "--plot must end in .png, .pdf, .svg, got 'x.txt'"),
+    (["simulate", "--out", "nodir/x.csv"], "--out must be in an existing folder, got 'nodir/x.csv'"),
+    (["simulate", "--plot", "nodir/x.png"], "--plot must be in an existing folder"),
+    (["simulate", "--out", "existing.csv"], "--out existing.csv exists: pass --overwrite to replace it"),
+    (["simulate", "--plot", "existing.png"], "--plot existing.png exists: pass --overwrite to replace it"),
+    (["simulate", "--out", "o.csv", "--plot", "folder.png"], "--plot folder.png exists"),
+    (["simulate", "--out", "o.csv", "--plot", "folder.png", "--overwrite"], "is a folder gearpair did not write"),
+    (["simulate", "--out", "same.csv", "--plot", "same.csv"], "--plot must end in .png"),
+    (["simulate", "--plot", "p.png", "--samples-per-period", "0"], "--plot needs --samples-per-period >= 1"),
+    (["simulate", "--out", "store.zarr"], "--out must end in .csv, .nc"),
+    # ---------------------------------------------------------------- configuration files
+    (["simulate", "--config", "malformed.toml"], "malformed TOML"),
+    (["simulate", "--config", "unknown_table.toml"], "unknown table [gears2]"),
+    (["simulate", "--config", "unknown_key.toml"], "unknown key 'omegaa' in [paper]"),
+    (["simulate", "--config", "wrong_type.toml"], "[paper] eps must be a number, got string"),
+    (["simulate", "--config", "missing_key.toml"], "[paper] is missing required key(s): f1"),
+    (["simulate", "--config", "two_models.toml"], "exactly one model table"),
+    (["simulate", "--config", "huge_transient.toml"], "[simulate] transient must be an integer in 0..1000000000000"),
+    (["simulate", "--config", "bad_phase.toml"], "[simulate] phase must be in [0, 2π)"),
+    (["simulate", "--config", "overflow.toml"], "overflow or underflow double precision"),
+    (["simulate", "--config", "negative_inertia.toml"], "[physical] J1 must be finite and > 0, got -1.0"),
+    # ---------------------------------------------------------------- orbit
+    (["orbit", "--period", "0"], "--period must be an integer in 1..64, got 0"),
+    (["orbit", "--period", "65"], "--period must be an integer in 1..64, got 65"),
+    (["orbit", "--phase", "7"], "--phase must be in [0, 2π), got 7.0"),
+    (["orbit", "--tol", "0"], "--tol must be finite and > 0, got 0.0"),
+    (["orbit", "--max-iter", "0"], "--max-iter must be an integer >= 1, got 0"),
+    (["orbit", "--u0", "1.5"], "give both --u0 and --v0, or neither"),
+    (["orbit", "--omega", "0"], "omega must be finite and > 0, got 0.0"),
+    (["orbit", "--preset", "fig99"], "unknown preset 'fig99'"),
+    # ---------------------------------------------------------------- response
+    (["response"], "give the range"),
+    (["response", "--omega-range", "1", "1"], "--range must not be empty: START = STOP = 1.0"),
+    (["response", "--omega-range", NAN, "1"], "--range START must be finite, got nan"),
+    (["response", "--param", "gamma", "--range", "0", "1"], "parameter must be one of omega, zeta, f0, eps"),
+    (["response", "--preset", "fig7a", "--param", "eps", "--range", "0", "0.1"], "needs a model built from it"),
+    (["response", "--preset", "fig12b", "--param", "f1", "--range", "1", "2"], "Fig. 12 form with several harmonics"),
+    (["response", "--omega-range", "0.3", "1.6", "--sweep-points", "1"], "--sweep-points must be an integer >= 2"),
+    (["response", "--omega-range", "0.3", "1.6", "--max-period", "0"], "--max-period must be an integer in 1..64"),
+    (["response", "--omega-range", "0.3", "1.6", "--method", "bogus"], "invalid choice: 'bogus'"),
+    (["response", "--omega-range", "0.3", "1.6", "--method", "duffing"], "--method duffing needs --alpha"),
+    (["response", "--param", "f0", "--range", "0", "1", "--method", "analytic"], "sweeps omega only"),
+    (["response", "--omega-range", "0.3", "1.6", "--range", "0", "1", "--param", "f0"], "use either --omega-range"),
+    (["response", "--omega-range", "0.3", "1.6", "--out", "x.txt"], "--out must end in .csv, .nc"),
+    (["response", "--omega-range", "0.3", "1.6", "--plot", "existing.png"], "existing.png exists"),
+    (["response", "--omega-range", "0.3", "1.6", "--quantity", "bogus"], "invalid choice: 'bogus'"),
+    (["response", "--omega-range", "0.3", "1.6", "--omega", "0"], "omega must be finite and > 0"),
+    # ---------------------------------------------------------------- bifurcation
+    (["bifurcation"], "the following arguments are required: --range"),
+    (["bifurcation", "--range", "0.227", "0.219", "--points", "0"], "--points must be an integer >= 1, got 0"),
+    (["bifurcation", "--range", "0.227", "abc"], "invalid float value: 'abc'"),
+    (["bifurcation", "--range", NAN, "0.219"], "range START must be finite, got nan"),
+    (["bifurcation", "--range", "0.227", "0.219", "--points", "1"], "--points must be >= 2 when START != STOP"),
+    (["bifurcation", "--param", "gamma", "--range", "0", "1"], "invalid choice: 'gamma'"),
+    (["bifurcation", "--omega", "0.2", "--range", "0.227", "0.219"], "--omega cannot be combined"),
+    (["bifurcation", "--range", "0.227", "0.219", "--phase", "7", "--out", "s.zarr"], "phase must be in [0, 2π)"),
+    (["bifurcation", "--range", "0.227", "0.219", "--rtol", "0", "--out", "s.zarr"], "rtol must be finite"),
+    (["bifurcation", "--range", "0.227", "0.219", "--lyapunov", "--blocks", "1"], "blocks must be an integer in 2..128"),
+    (["bifurcation", "--range", "0.227", "0.219", "--lyapunov", "--blocks", "200"], "blocks must be an integer in 2..128, got 200"),
+    (["bifurcation", "--range", "0.227", "0.219", "--periods", "1"], "periods must be >= 2 for the window to be classified"),
+    (["bifurcation", "--range", "0.227", "0.219", "--transient", "-1"], "transient must be an integer in 0.."),
+    (["bifurcation", "--range", "0.227", "0.219", "--first-transient", "-1"], "first_transient must be an integer >= 0"),
+    (["bifurcation", "--range", "0.227", "0.219", "--tol", "-1"], "tol must be finite and > 0, got -1.0"),
+    (["bifurcation", "--range", "0.227", "0.219", "--max-period", "0"], "max_period must be an integer in 1..64"),
+    (["bifurcation", "--range", "0.227", "0.219", "--out", "x.txt"], "--out must end in .csv, .nc, .zarr"),
+    (["bifurcation", "--range", "0.227", "0.219", "--resume"], "--resume needs --out STORE.zarr"),
+    (["bifurcation", "--range", "0.227", "0.219", "--resume", "--out", "x.nc"], "--resume needs a .zarr store"),
+    (["bifurcation", "--range", "0.227", "0.219", "--resume", "--out", "none.zarr"], "there is nothing to resume"),
+    (["bifurcation", "--range", "0.227", "0.219", "--out", "userdir.zarr"], "userdir.zarr exists"),
+    (["bifurcation", "--range", "0.227", "0.219", "--out", "userdir.zarr", "--overwrite"], "is a folder gearpair did not write"),
+    (["bifurcation", "--range", "0.227", "0.219", "--out", "userdir.zarr", "--resume"], "is not a store written by gearpair"),
+    (["bifurcation", "--range", "0.227", "0.219", "--out", "finished.zarr"], "finished.zarr exists: pass --overwrite"),
+    (["bifurcation", "--range", "0.227", "0.219", "--out", "finished.zarr", "--resume"], "holds a different sweep"),
+    (["bifurcation", "--range", "0.227", "0.219", "--out", "existing.csv"], "existing.csv exists"),
+    (["bifurcation", "--range", "0.227", "0.219", "--points", "30000000", "--periods", "100"], "GiB of memory"),
+    (["bifurcation", "--preset", "fig7a", "--param", "mu", "--range", "0.1", "1"], "needs a model built from it"),
+    (["bifurcation", "--param", "mu", "--range", "0.1", "1", "--eps", "0"], "cannot be varied at eps = 0"),
+    # ---------------------------------------------------------------- lyapunov
+    (["lyapunov", "--blocks", "1"], "blocks must be an integer in 2..2000, got 1"),
+    (["lyapunov", "--blocks", "5000"], "blocks must be an integer in 2..2000, got 5000"),
+    (["lyapunov", "--periods", "1"], "periods must be >= 2"),
+    (["lyapunov", "--out", "x.txt"], "--out must end in .csv, .nc, .zarr"),
+    (["lyapunov", "--out", "existing.csv"], "existing.csv exists"),
+    (["lyapunov", "--out", "userdir.zarr"], "userdir.zarr exists"),
+    (["lyapunov", "--phase", "7"], "phase must be in [0, 2π)"),
+    (["lyapunov", "--transient", "-1"], "transient must be an integer in 0.."),
+    (["lyapunov", "--u0", NAN], "u0 must be finite, got nan"),
+    (["lyapunov", "--rtol", "1"], "rtol must be finite and in [1e-14, 1), got 1.0"),
+    (["lyapunov", "--periods", "2000000000000"], "periods must be an integer in 1..1000000000000"),
+    # ---------------------------------------------------------------- basins
+    (["basins", "--points", "0", "10"], "--points NU must be an integer >= 1, got 0"),
+    (["basins", "--points", "3"], "expected 2 arguments"),
+    (["basins", "--u-range", NAN, "1"], "range START must be finite, got nan"),
+    (["basins", "--workers", "0"], "--workers must be an integer >= 1, got 0"),
+    (["basins", "--chunk-size", "0"], "--chunk-size must be an integer >= 1, got 0"),
+    (["basins", "--scheduler", "notaurl"], "--scheduler must be an address like tcp://host:8786"),
+    (["basins", "--scheduler", "tcp://127.0.0.1:9", "--points", "3", "3"], "no Dask scheduler answered"),
+    (["basins", "--out", "x.csv"], "--out must end in .zarr, .nc, got 'x.csv'"),
+    (["basins", "--resume", "--out", "x.nc"], "--resume needs a .zarr store"),
+    (["basins", "--resume", "--out", "none.zarr"], "there is nothing to resume"),
+    (["basins", "--resume"], "--resume needs --out"),
+    (["basins", "--points", "100000", "100000"], "GiB of memory"),
+    (["basins", "--periods", "1"], "periods must be >= 2"),
+    (["basins", "--max-period", "0"], "max_period must be an integer in 1..64"),
+    (["basins", "--tol", "0"], "tol must be finite and > 0"),
+    (["basins", "--plot", "x.gif"], "--plot must end in .png, .pdf, .svg"),
+    (["basins", "--out", "finished.zarr"], "finished.zarr exists"),
+    (["basins", "--out", "finished.zarr", "--resume"], "holds a different job"),
+    # ---------------------------------------------------------------- map
+    (["map", "--x-range", "0.2", "0.3", "--y-range", "0", "1", "--x-param", "f0"], "--x-param and --y-param must differ"),
+    (["map", "--x-param", "gamma", "--x-range", "0", "1", "--y-range", "0", "1"], "invalid choice: 'gamma'"),
+    (["map", "--preset", "fig7a", "--x-param", "eps", "--x-range", "0", "0.1", "--y-range", "0", "1"],
+     "needs a model built from it"),
+    (["map", "--y-range", "0", "1"], "the following arguments are required: --x-range"),
+    (["map", "--x-range", "0.2", "0.3", "--y-range", "0", "1", "--y-points", "0"], "--y-points must be an integer >= 1"),
+    (["map", "--x-range", "0.2", "0.3", "--y-range", "0", "1", "--x-points", "1"], "--x-points must be >= 2 when START"),
+    (["map", "--x-range", "0.2", "0.3", "--y-range", "0", "1", "--workers", "0"], "--workers must be an integer >= 1"),
+    (["map", "--x-range", "0.2", "0.3", "--y-range", "0", "1", "--periods", "1"], "periods must be >= 2"),
+    (["map", "--x-range", "0.2", "0.3", "--y-range", "0", "1", "--periods", "4"], "blocks must be an integer in 2..4"),
+    (["map", "--x-range", "0.2", "0.3", "--y-range", "0", "1", "--x-points", "100000", "--y-points", "100000"],
+     "GiB of memory"),
+    (["map", "--x-range", "0.2", "0.3", "--y-range", "0", "1", "--out", "x.txt"], "--out must end in .zarr, .nc"),
+    (["map", "--x-range", "0.2", "0.3", "--y-range", "0", "1", "--omega", "0.22"], "--omega cannot be combined"),
+    (["map", "--x-range", "0.2", NAN, "--y-range", "0", "1"], "range STOP must be finite, got nan"),
+]
+
+CONFIGS = {
+    "model.toml": "[model]\nzeta = 0.02\nomega = 0.6\nf0 = 0.3\n",
+    "bad.toml": "[model]\nzeta = 0.02\nomega = 0.6\n",
+    "malformed.toml": "[paper\neps = 0.03\n",
+    "unknown_table.toml": "[gears2]\nmodule_mm = 3\n",
+    "unknown_key.toml": "[paper]\neps = 0.03\nmu = 0.8\nf0 = 0.3\nf1 = 2.5\nomegaa = 0.6\n",
+    "wrong_type.toml": "[paper]\neps = 'small'\nmu = 0.8\nf0 = 0.3\nf1 = 2.5\nomega = 0.6\n",
+    "missing_key.toml": "[paper]\neps = 0.03\nmu = 0.8\nf0 = 0.3\nomega = 0.6\n",
+    "two_models.toml": "[paper]\neps = 0.03\nmu = 0.8\nf0 = 0.3\nf1 = 2.5\nomega = 0.6\n[model]\nzeta = 0.1\nomega = 1\n",
+    "huge_transient.toml": "[model]\nzeta = 0.02\nomega = 0.6\n[simulate]\ntransient = 100000000000000000\n",
+    "bad_phase.toml": "[model]\nzeta = 0.02\nomega = 0.6\n[simulate]\npoincare_phase = 9.0\n",
+    "overflow.toml": "[physical]\nJ1 = 1e300\nJ2 = 1e300\nR1 = 1e200\nR2 = 1e200\nk0 = 1e8\nc = 1\nb = 1e-4\n"
+                     "omega_mesh = 100\n",
+    "negative_inertia.toml": "[physical]\nJ1 = -1\nJ2 = 1\nR1 = 0.1\nR2 = 0.1\nk0 = 1e8\nc = 1\nb = 1e-4\n"
+                             "omega_mesh = 100\n",
+}
+
+
+def _snapshot(folder: Path) -> dict:
+    """Every path below ``folder`` with its kind and, for files, a digest of its bytes."""
+    out = {}
+    for p in sorted(folder.rglob("*")):
+        key = str(p.relative_to(folder))
+        out[key] = "dir" if p.is_dir() else hashlib.sha256(p.read_bytes()).hexdigest()
+    return out
+
+
+@pytest.fixture(scope="module")
+def finished_store(tmp_path_factory):
+    """A finished gearpair store (a small sweep) to copy into each case's folder."""
+    store = tmp_path_factory.mktemp("finished") / "finished.zarr"
+    assert main(["bifurcation", "--preset", "fig10", "--range", "0.226", "0.225", "--points", "2", "--transient", "10",
+                 "--periods", "4", "--out", str(store)]) == 0
+    return store
+
+
+@pytest.fixture
+def workspace(tmp_path, monkeypatch, finished_store):
+    import shutil
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "existing.csv").write_text("t,u,v\n0,1,2\n")
+    (tmp_path / "existing.png").write_bytes(b"\x89PNG my figure")
+    (tmp_path / "folder.png").mkdir()
+    (tmp_path / "userdir.zarr").mkdir()
+    (tmp_path / "userdir.zarr" / "notes.txt").write_text("the user's own files")
+    shutil.copytree(finished_store, tmp_path / "finished.zarr")
+    for name, text in CONFIGS.items():
+        (tmp_path / name).write_text(text)
+    return tmp_path
+
+
+@pytest.mark.parametrize("argv, message", CLI_CASES, ids=[" ".join(a)[:60] or "nothing" for a, _ in CLI_CASES])
+def test_bad_command_line_input_is_one_line_exit_2_and_nothing_changes(workspace, capsys, argv, message):
+    before = _snapshot(workspace)
+    code = main(argv)
+    out, err = capsys.readouterr()
+    if not argv:  # no command: the usage, exit 2
+        assert code == 2 and "usage" in out
+        return
+    assert code == 2, (code, err)
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1, err
+    assert message in err, err
+    assert _snapshot(workspace) == before
+
+
+# --------------------------------------------------------------------------- the Python API
+
+
+def _api_cases():
+    from gearpair import GearPair, WindowOptions, preset, simulate, steady_state
+    from gearpair.dynamics import (StroboscopicMap, basins_of_attraction, bifurcation_diagram, lyapunov_exponents,
+                                   parameter_map)
+    from gearpair.execution import DaskExecutor
+    from gearpair.io import save_trajectory
+    from gearpair.periodic import find_orbit, response_diagram
+    from gearpair.system import with_parameter
+
+    fig5, fig10, fig7a, fig12b = preset("fig5"), preset("fig10"), preset("fig7a"), preset("fig12b")
+    eps0 = GearPair.paper(eps=0.0, zeta=0.02, f0=0.3, f1=0.0, omega=0.6)
+    short = dict(transient=2, periods=4)
+    return [
+        ("GearPair zeta < 0", lambda: GearPair(zeta=-1.0, omega=1.0), "zeta must be finite and >= 0"),
+        ("GearPair omega 0", lambda: GearPair(zeta=0.1, omega=0.0), "omega must be finite and > 0"),
+        ("GearPair omega nan", lambda: GearPair(zeta=0.1, omega=math.nan), "omega must be finite and > 0"),
+        ("GearPair harmonics text", lambda: GearPair(zeta=0.1, omega=1.0, stiffness_cos="abc"), "stiffness_cos must be"),
+        ("GearPair harmonic nan", lambda: GearPair(zeta=0.1, omega=1.0, forcing_cos=[0.1, math.nan]),
+         r"forcing_cos\[1\] must be finite"),
+        ("paper eps < 0", lambda: GearPair.paper(eps=-0.1, mu=1, f0=0, f1=1, omega=1), "eps must be finite and >= 0"),
+        ("paper mu and zeta", lambda: GearPair.paper(eps=0.1, mu=1, zeta=0.1, f0=0, f1=1, omega=1), "exactly one of mu"),
+        ("paper eps_n", lambda: GearPair.paper(eps=0.1, mu=1, f0=0, f1=1, omega=1, eps_n=[0.2]), "eps_n\\[0\\] must equal"),
+        ("physical overflow", lambda: GearPair.physical(J1=1e300, J2=1e300, R1=1e200, R2=1e200, k0=1e8, c=1, b=1e-4,
+                                                        omega_mesh=100), "overflow or underflow"),
+        ("physical J1 < 0", lambda: GearPair.physical(J1=-1, J2=1, R1=0.1, R2=0.1, k0=1e8, c=1, b=1e-4, omega_mesh=1),
+         "J1 must be finite and > 0"),
+        ("simulate periods 0", lambda: simulate(fig5, periods=0), "periods must be an integer in 1.."),
+        ("simulate transient float", lambda: simulate(fig5, transient=2.5), "transient must be an integer"),
+        ("simulate phase 7", lambda: simulate(fig5, phase=7.0), r"phase must be in \[0, 2π\)"),
+        ("simulate rtol 0", lambda: simulate(fig5, rtol=0.0), r"rtol must be finite and in \[1e-14, 1\)"),
+        ("simulate samples < 0", lambda: simulate(fig5, samples_per_period=-1), "samples_per_period must be"),
+        ("simulate t_eval unsorted", lambda: simulate(fig5, t_eval=[3.0, 1.0], **short), "t_eval must be a sorted"),
+        ("simulate t_eval outside", lambda: simulate(fig5, t_eval=[1e9], **short), "t_eval must lie in"),
+        ("simulate model text", lambda: simulate("fig5"), "model must be a GearPair"),
+        ("simulate unknown setting", lambda: simulate(fig5, trasient=3), "unknown window setting"),
+        ("simulate memory", lambda: simulate(fig5, periods=10**7, samples_per_period=10**5), "GiB of memory"),
+        ("steady_state max_period", lambda: steady_state(simulate(fig5, **short), max_period=0),
+         "max_period must be an integer >= 1"),
+        ("WindowOptions periods 0", lambda: WindowOptions(periods=0), "periods must be an integer"),
+        ("WindowOptions replace", lambda: WindowOptions().replace(bogus=1), "unknown window setting"),
+        ("with_parameter unknown", lambda: with_parameter(fig5, "gamma", 1.0), "parameter must be one of"),
+        ("with_parameter mu at eps 0", lambda: with_parameter(eps0, "mu", 5.0), "cannot be varied at eps = 0"),
+        ("with_parameter f1 Fig. 12", lambda: with_parameter(fig12b, "f1", 2.0), "Fig. 12 form"),
+        ("with_parameter eps model form", lambda: with_parameter(fig7a, "eps", 0.1), "needs a model built from it"),
+        ("with_parameter omega < 0", lambda: with_parameter(fig5, "omega", -1.0), "omega must be finite and > 0"),
+        ("with_parameter zeta nan", lambda: with_parameter(fig5, "zeta", math.nan), "zeta must be finite"),
+        ("find_orbit period 0", lambda: find_orbit(fig5, 0.0, 0.0, period=0), "period must be an integer in 1..64"),
+        ("find_orbit phase", lambda: find_orbit(fig5, 0.0, 0.0, phase=-1.0), r"phase must be in \[0, 2π\)"),
+        ("find_orbit tol", lambda: find_orbit(fig5, 0.0, 0.0, tol=0.0), "tol must be finite and > 0"),
+        ("response empty range", lambda: response_diagram(fig5, 0.6, 0.6), "must not be empty"),
+        ("response sweep points", lambda: response_diagram(fig5, 0.5, 0.6, sweep_points=1), "sweep_points must be"),
+        ("bifurcation no values", lambda: bifurcation_diagram(fig10, "omega", []), "values must hold at least one"),
+        ("bifurcation nan value", lambda: bifurcation_diagram(fig10, "omega", [math.nan]), "values must be finite"),
+        ("bifurcation periods 1", lambda: bifurcation_diagram(fig10, "omega", [0.22], periods=1), "periods must be >= 2"),
+        ("bifurcation blocks", lambda: bifurcation_diagram(fig10, "omega", [0.22], lyapunov=True, blocks=1, **short),
+         "blocks must be an integer in 2..4"),
+        ("bifurcation store suffix", lambda: bifurcation_diagram(fig10, "omega", [0.22], store="s.txt", **short),
+         "store must end in .zarr"),
+        ("bifurcation resume no store", lambda: bifurcation_diagram(fig10, "omega", [0.22], resume=True, **short),
+         "resume needs a store"),
+        ("bifurcation mu at eps 0", lambda: bifurcation_diagram(eps0, "mu", [1.0], **short), "cannot be varied at eps"),
+        ("basins points int", lambda: basins_of_attraction(fig5, points=5), "points must be two counts"),
+        ("basins points 0", lambda: basins_of_attraction(fig5, points=(0, 3)), "points along u must be an integer"),
+        ("basins match_tol", lambda: basins_of_attraction(fig5, points=(2, 2), match_tol=-1.0), "match_tol must be"),
+        ("basins store suffix", lambda: basins_of_attraction(fig5, points=(2, 2), store="b.csv", **short),
+         "store must end in .zarr, .nc"),
+        ("basins memory", lambda: basins_of_attraction(fig5, points=(100000, 100000)), "GiB of memory"),
+        ("map same parameters", lambda: parameter_map(fig10, ("omega", [0.22]), ("omega", [0.23])), "must differ"),
+        ("map empty axis", lambda: parameter_map(fig10, ("omega", []), ("f0", [0.0])), "must hold at least one point"),
+        ("map eps on model form", lambda: parameter_map(fig7a, ("eps", [0.1]), ("f0", [0.0])), "needs a model built"),
+        ("lyapunov blocks", lambda: lyapunov_exponents(fig5, blocks=1), "blocks must be an integer in 2.."),
+        ("lyapunov periods 1", lambda: lyapunov_exponents(fig5, periods=1), "periods must be >= 2"),
+        ("StroboscopicMap phase", lambda: StroboscopicMap(fig5, phase=7.0), r"phase must be in \[0, 2π\)"),
+        ("StroboscopicMap rtol", lambda: StroboscopicMap(fig5, rtol=2.0), "rtol must be finite and in"),
+        ("save suffix", lambda: save_trajectory(simulate(fig5, **short), "t.txt"), "path must end in .csv, .nc"),
+        ("save existing", lambda: save_trajectory(simulate(fig5, **short), "existing.csv"),
+         "existing.csv exists: pass overwrite=True"),
+        ("save over a folder", lambda: save_trajectory(simulate(fig5, **short), "folder.csv", overwrite=True),
+         "is a folder gearpair did not write"),
+        ("Dask address", lambda: DaskExecutor("notaurl"), "--scheduler must be an address like"),
+    ]
+
+
+API_CASES = _api_cases()
+
+
+@pytest.mark.parametrize("call, message", [(c, m) for _, c, m in API_CASES], ids=[n for n, _, _ in API_CASES])
+def test_bad_python_input_is_refused_naming_the_parameter(tmp_path, monkeypatch, call, message):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "existing.csv").write_text("mine")
+    (tmp_path / "folder.csv").mkdir()
+    before = _snapshot(tmp_path)
+    # ValueError for a broken rule, TypeError (a KindError is both) for a value of the wrong kind.
+    with pytest.raises((ValueError, TypeError), match=message):
+        call()
+    assert _snapshot(tmp_path) == before
+
+
+def test_the_suite_covers_at_least_a_hundred_cases():
+    assert len(CLI_CASES) + len(API_CASES) >= 100
+    commands = {a[0] for a, _ in CLI_CASES if a}
+    assert {"simulate", "orbit", "response", "bifurcation", "lyapunov", "basins", "map", "presets"} <= commands
