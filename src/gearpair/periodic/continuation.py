@@ -24,6 +24,7 @@ from .. import _validate
 from ..model import GearPair
 from ..results import Branch, PeriodicOrbit, SpecialPoint, is_stable
 from ..steady import motion_type
+from ..stopping import check
 from ..system import check_parameter, parameter_value, with_parameter
 from .shooting import stroboscopic_map
 
@@ -247,6 +248,10 @@ def continuation(orbit: PeriodicOrbit, parameter: str = "omega", bounds: tuple[f
     model = orbit.model
     check_parameter(model, parameter)
     _validate.count("max_points", max_points, 2)
+    if bounds is not None:
+        if isinstance(bounds, (str, bytes)) or not hasattr(bounds, "__len__") or len(bounds) != 2:
+            raise ValueError(f"bounds must be (low, high), got {bounds!r}")
+        bounds = _validate.interval("bounds", *bounds)
     if not 0.0 < ds_min <= ds <= ds_max:
         raise ValueError(f"steps must satisfy 0 < ds_min <= ds <= ds_max, got {ds_min}, {ds}, {ds_max}")
     lam0 = parameter_value(model, parameter)
@@ -262,6 +267,7 @@ def continuation(orbit: PeriodicOrbit, parameter: str = "omega", bounds: tuple[f
     gaps = [] if parent_period is None else [_gap(curve, points[0], parent_period)]
     message = f"reached the limit of {max_points} points"
     while len(points) < max_points:
+        check()  # a stop asked for (Ctrl-C) ends the branch here; the caller keeps what is done
         step = _advance(curve, points[-1].X, t, ds, tol)
         if step is None:
             ds *= 0.5

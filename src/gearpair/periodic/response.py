@@ -16,6 +16,7 @@ from ..integrate import simulate
 from ..model import GearPair
 from ..results import Branch, MotionType, ResponseDiagram
 from ..steady import steady_state
+from ..stopping import check
 from ..system import check_parameter, with_parameter
 from .continuation import continuation, join
 from .shooting import advance, find_orbit, stroboscopic_map
@@ -200,10 +201,12 @@ def response_diagram(model: GearPair, start: float, stop: float, *, parameter: s
 
     interrupted = False
     try:
+        check()
         for lam, y, n in seeds:
             if phase != 0.0:  # the seeds lie on the section Ωt = 0: carry them to the phase
                 m = with_parameter(model, parameter, lam)
                 y = advance(m, y, phase / m.omega)
+            check()
             if collector.add_seed(lam, y, n) is not None and progress:
                 progress(f"branch {len(collector.branches)}: n = {n}, {len(collector.branches[-1])} points")
         # Period doublings seed the 2n branches born there.
