@@ -20,6 +20,10 @@ from .contract import DOP853, OMEGA, PROPAGATOR, REJECTED, STEPS, SUCCESS, VARIA
 from .integrator import integrate_periods
 from .propagator import N_ROWS, ROW, prepare, propagate_tables
 
+# A constant passed to another kernel is wrapped in np.int64(...): numba types a bare literal
+# argument as its own type (Literal[int](1)) and compiles the whole callee once more for it
+# (measured: the DOP853 kernel and this one were each compiled twice, ~20 s of a cold start).
+
 
 @jit
 def tables_window(y0, transient, periods, par, harm, t0, tab, degree, max_steps, variational, points_out, logs_out):
@@ -133,7 +137,7 @@ def window_kernel(y0, transient, periods, par, harm, phase, rtol, atol, max_step
     z[5] = 1.0
     for k in range(periods):
         status, z_end, _, pmin, pmax, _, _, _, _, st, h, _ = integrate_periods(
-            z, t0, 1, 0.0, par, harm, rtol, atol, max_steps - steps, h, no_samples)
+            z, t0, np.int64(1), 0.0, par, harm, rtol, atol, max_steps - steps, h, no_samples)
         steps += st[STEPS] + st[REJECTED]
         if status != SUCCESS:
             y[0] = z_end[0]
@@ -208,7 +212,8 @@ def batch_kernel(lo, hi, Y0, PAR, HARM, transient, periods, phase, rtol, atol, m
                     variational, POINTS[i], LOGS[i])
             else:
                 status, y_end, u_min, u_max, steps = window_kernel(
-                    Y0[i], transient, periods, PAR[i], HARM[i], phase, rtol, atol, max_steps, variational, DOP853,
+                    Y0[i], transient, periods, PAR[i], HARM[i], phase, rtol, atol, max_steps, variational,
+                    np.int64(DOP853),
                     POINTS[i], LOGS[i])
         else:
             status, y_end, u_min, u_max, steps = window_kernel(
