@@ -100,7 +100,7 @@ class _CompileNotice:
         watched = getattr(shell, "kernel", None) is not None or (hasattr(sys.stderr, "isatty") and sys.stderr.isatty())
         if self.depth and NOTICE[0] and not self.said and watched:
             self.said = True
-            print("gearpair: compiling the numba kernels, once per machine (about 15-20 s; cached after)...",
+            print("gearpair: compiling the numba kernels, once per machine (up to a few minutes; cached after)...",
                   file=sys.stderr, flush=True)
 
 

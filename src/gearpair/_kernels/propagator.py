@@ -210,9 +210,10 @@ def _chebyshev_of_taylor(X, q, C, M):
     for k in range(n_t):
         t = X[q, k]
         size += abs(t)
-        if t != 0.0:
-            for j in range(k % 2, k + 1, 2):
-                C[q, j] += t * M[k, j]
+        # All of M's row, its zeros included: a loop of fixed length that the compiler
+        # vectorizes (the same sums: adding t * 0 changes none).
+        for j in range(n_t):
+            C[q, j] += t * M[k, j]
     return (abs(X[q, n_t - 1]) + abs(X[q, n_t - 2])) / max(size, 1.0)
 
 
@@ -449,21 +450,35 @@ def _rows_at(tab, kr, j, S, n):
 @jit_inline
 def _with_derivatives(S, c, n):
     """The series S[c, :n] and its first two derivatives (rows c + 1, c + 2, with n - 1 and n - 2
-    coefficients) at the ξ whose T_k are in S[_TK], in one pass."""
-    f = 0.0
-    df = 0.0
-    ddf = 0.0
-    for k in range(n - 2):
+    coefficients) at the ξ whose T_k are in S[_TK], in one pass, each sum split over even and
+    odd k (six short chains of additions instead of three long ones: Halley's method spends
+    most of its time here)."""
+    f0 = 0.0
+    f1 = 0.0
+    d0 = 0.0
+    d1 = 0.0
+    e0 = 0.0
+    e1 = 0.0
+    k = 0
+    while k + 2 <= n - 2:
+        t0 = S[_TK, k]
+        t1 = S[_TK, k + 1]
+        f0 += S[c, k] * t0
+        f1 += S[c, k + 1] * t1
+        d0 += S[c + 1, k] * t0
+        d1 += S[c + 1, k + 1] * t1
+        e0 += S[c + 2, k] * t0
+        e1 += S[c + 2, k + 1] * t1
+        k += 2
+    while k < n:
         t = S[_TK, k]
-        f += S[c, k] * t
-        df += S[c + 1, k] * t
-        ddf += S[c + 2, k] * t
-    if n >= 2:
-        t = S[_TK, n - 2]
-        f += S[c, n - 2] * t
-        df += S[c + 1, n - 2] * t
-    f += S[c, n - 1] * S[_TK, n - 1]
-    return f, df, ddf
+        f0 += S[c, k] * t
+        if k < n - 1:
+            d0 += S[c + 1, k] * t
+        if k < n - 2:
+            e0 += S[c + 2, k] * t
+        k += 1
+    return f0 + f1, d0 + d1, e0 + e1
 
 
 @jit_leaf
@@ -499,8 +514,9 @@ def _root(S, c, n, lo, hi, f_lo, f_hi, shift, accept):
         if df == 0.0:
             x = 0.5 * (lo + hi)
             continue
-        step = f / df
-        ratio = ddf / df
+        inv = 1.0 / df
+        step = f * inv
+        ratio = ddf * inv
         denom = 1.0 - 0.5 * step * ratio
         if denom > 0.5:
             step /= denom
@@ -712,14 +728,11 @@ def _reorthonormalize(S, logs, k):
 
 
 @jit
-def _flush(cross, n_cross, buf, n_buf):
-    """``cross`` (its first n_cross rows used) with the n_buf rows of ``buf`` after them."""
-    if n_cross + n_buf > cross.shape[0]:
-        bigger = np.empty((max(2 * cross.shape[0], n_cross + n_buf), 3))
-        bigger[:n_cross] = cross[:n_cross]
-        cross = bigger
-    cross[n_cross:n_cross + n_buf] = buf[:n_buf]
-    return cross
+def _grown(cross, n_used, n_needed):
+    """``cross`` (its first n_used rows kept) in an array of at least n_needed rows."""
+    bigger = np.empty((max(2 * cross.shape[0], n_needed), 3))
+    bigger[:n_used] = cross[:n_used]
+    return bigger
 
 
 @jit
@@ -806,7 +819,69 @@ def propagate_tables(y0, t0, n_periods, tail, par, harm, tab, degree, max_steps,
             # Extremes not wanted in this period: bounds that never ask for them.
             p_min = -np.inf
             p_max = np.inf
-        for j in range(j_last + 1):
+        j = 0
+        while j <= j_last:
+            # 0. The panels ahead on which the cheap bound shows that nothing happens, in a loop
+            # of their own (the general body below costs 45 ns a panel for what takes 8 here),
+            # up to the next panel with a sample, the run's last panel if it is partial, or the
+            # budget of panels.
+            j_stop = j_last + 1 if xi_last == 1.0 else j_last
+            j_stop = min(j_stop, j + max_steps - panels)
+            if i_eval < n_eval:
+                j_stop = min(j_stop, int((t_eval[i_eval] - base) / h) - 1)
+            if j < j_stop:
+                # The state and Φ go to each panel's end by the values there, exactly as the
+                # general body takes them. Written out here, not as a function: numba inlines a
+                # function's array arguments as new references, counted atomically at every
+                # entry (measured: 8 % of the Fig. 10 run).
+                j_run = j
+                kr = 1 if r != 0 else 0
+                c0 = S[_PHI, 0]
+                c1 = S[_PHI, 1]
+                c2 = S[_PHI, 2]
+                c3 = S[_PHI, 3]
+                while j_run < j_stop:
+                    a0 = cx * tab[kr, j_run, XX, 0] + cv * tab[kr, j_run, XV, 0] + tab[kr, j_run, XP, 0]
+                    rad = (abs(cx) * tab[kr, j_run, XX, NORM] + abs(cv) * tab[kr, j_run, XV, NORM]
+                           + tab[kr, j_run, XP, NORM])
+                    rad += _BOUND_SLACK * (abs(a0) + rad)
+                    if r == 1:
+                        inside = a0 - rad > 0.0
+                    elif r == -1:
+                        inside = a0 + rad < 0.0
+                    else:
+                        inside = a0 + rad < 1.0 and a0 - rad > -1.0
+                    if not inside or a0 + rad + r > p_max or a0 - rad + r < p_min:
+                        break
+                    ex0 = tab[kr, j_run, XX, END]
+                    ex1 = tab[kr, j_run, XV, END]
+                    ev0 = tab[kr, j_run, VX, END]
+                    ev1 = tab[kr, j_run, VV, END]
+                    x_end = cx * ex0 + cv * ex1 + tab[kr, j_run, XP, END]
+                    cv = cx * ev0 + cv * ev1 + tab[kr, j_run, VP, END]
+                    cx = x_end
+                    if var:
+                        c0, c1, c2, c3 = (ex0 * c0 + ex1 * c2, ex0 * c1 + ex1 * c3, ev0 * c0 + ev1 * c2,
+                                          ev0 * c1 + ev1 * c3)
+                    u_now = cx + r
+                    p_min = min(p_min, u_now)
+                    p_max = max(p_max, u_now)
+                    j_run += 1
+                if j_run > j:
+                    if var:
+                        S[_PHI, 0] = c0
+                        S[_PHI, 1] = c1
+                        S[_PHI, 2] = c2
+                        S[_PHI, 3] = c3
+                    panels += j_run - j
+                    elapsed = (base + (j_run - 1) * h) + (1.0 + 1.0) * half_h
+                    j = j_run
+                    # A non-finite state fails the bound: the run ends on the panel it appeared.
+                    if not (math.isfinite(cx) and math.isfinite(cv)):
+                        status = NOT_FINITE
+                        break
+                    if j > j_last:
+                        break
             if panels >= max_steps:
                 status = MAX_STEPS
                 break
@@ -921,8 +996,14 @@ def propagate_tables(y0, t0, n_periods, tail, par, harm, tab, degree, max_steps,
             if not (math.isfinite(cx) and math.isfinite(cv)):
                 status = NOT_FINITE
                 break
+            j += 1
         if n_buf > 0:
-            cross = _flush(cross, n_cross, buf, n_buf)
+            if n_cross + n_buf > cross.shape[0]:
+                cross = _grown(cross, n_cross, n_cross + n_buf)
+            for i in range(n_buf):
+                cross[n_cross + i, 0] = buf[i, 0]
+                cross[n_cross + i, 1] = buf[i, 1]
+                cross[n_cross + i, 2] = buf[i, 2]
             n_cross += n_buf
             n_buf = 0
         if period < extremes_from:
