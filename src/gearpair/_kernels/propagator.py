@@ -210,10 +210,9 @@ def _chebyshev_of_taylor(X, q, C, M):
     for k in range(n_t):
         t = X[q, k]
         size += abs(t)
-        # All of M's row, its zeros included: a loop of fixed length that the compiler
-        # vectorizes (the same sums: adding t * 0 changes none).
-        for j in range(n_t):
-            C[q, j] += t * M[k, j]
+        if t != 0.0:
+            for j in range(k % 2, k + 1, 2):
+                C[q, j] += t * M[k, j]
     return (abs(X[q, n_t - 1]) + abs(X[q, n_t - 2])) / max(size, 1.0)
 
 
