@@ -64,7 +64,7 @@ def tables_window(y0, transient, periods, par, harm, t0, tab, degree, max_steps,
     z[2] = 1.0
     z[5] = 1.0
     status, z_end, strobe, pmin, pmax, _, _, _, _, st, _, _ = propagate_tables(
-        z, t0, periods, 0.0, par, harm, tab, degree, max_steps - steps, no_samples, 0, logs_out)
+        z, t0, periods, 0.0, par, harm, tab, degree, max_steps - steps, no_samples, np.int64(0), logs_out)
     steps += st[STEPS]
     y[0] = z_end[0]
     y[1] = z_end[1]
@@ -200,7 +200,7 @@ def batch_kernel(lo, hi, Y0, PAR, HARM, transient, periods, phase, rtol, atol, m
     tab = np.zeros((2, 1, N_ROWS, ROW))
     degree = np.ones((2, 1), dtype=np.int64)
     ok = False
-    built = -1
+    built = np.int64(-1)  # not a literal: see the note at the top
     for i in range(lo, hi):
         if integrator == PROPAGATOR:
             if not _same_parameters(PAR, HARM, i, built):
