@@ -199,21 +199,42 @@ def _contact_solutions(X, s, zeta, W, F):
 
 
 @jit_inline
-def _chebyshev_of_taylor(X, q, C, M):
-    """C[q] = the Chebyshev series (all n_t coefficients) of the Taylor series X[q] on [-1, 1]
-    (M: :func:`.chebyshev.monomial_matrix`); returns the size of its last two Taylor terms
-    (how much the series drops) relative to the series' size, at least 1 (as in _store)."""
+def _chebyshev_of_taylor(X, C, M):
+    """C[q] = the Chebyshev series (all n_t coefficients) of the Taylor series X[q] on [-1, 1],
+    for the four rows q < 4 at once (M: :func:`.chebyshev.monomial_matrix`): four independent
+    sums per coefficient interleaved, where one row at a time is a chain of dependent additions
+    through memory (measured 730 against 420 ns for three rows). Returns the largest size of a
+    row's last two Taylor terms (how much the series drops) relative to the row's size, at
+    least 1 (as in _store)."""
     n_t = X.shape[1]
-    size = 0.0
+    size0 = 0.0
+    size1 = 0.0
+    size2 = 0.0
+    size3 = 0.0
     for j in range(n_t):
-        C[q, j] = 0.0
+        C[0, j] = 0.0
+        C[1, j] = 0.0
+        C[2, j] = 0.0
+        C[3, j] = 0.0
     for k in range(n_t):
-        t = X[q, k]
-        size += abs(t)
-        if t != 0.0:
-            for j in range(k % 2, k + 1, 2):
-                C[q, j] += t * M[k, j]
-    return (abs(X[q, n_t - 1]) + abs(X[q, n_t - 2])) / max(size, 1.0)
+        t0 = X[0, k]
+        t1 = X[1, k]
+        t2 = X[2, k]
+        t3 = X[3, k]
+        size0 += abs(t0)
+        size1 += abs(t1)
+        size2 += abs(t2)
+        size3 += abs(t3)
+        for j in range(k % 2, k + 1, 2):
+            m = M[k, j]
+            C[0, j] += t0 * m
+            C[1, j] += t1 * m
+            C[2, j] += t2 * m
+            C[3, j] += t3 * m
+    tail = (abs(X[0, n_t - 1]) + abs(X[0, n_t - 2])) / max(size0, 1.0)
+    tail = max(tail, (abs(X[1, n_t - 1]) + abs(X[1, n_t - 2])) / max(size1, 1.0))
+    tail = max(tail, (abs(X[2, n_t - 1]) + abs(X[2, n_t - 2])) / max(size2, 1.0))
+    return max(tail, (abs(X[3, n_t - 1]) + abs(X[3, n_t - 2])) / max(size3, 1.0))
 
 
 @jit_inline
@@ -233,23 +254,61 @@ def _velocity_of(C, q, s, V):
 
 
 @jit_inline
-def _finish_row(tab, kr, j, r, size_floor):
-    """The exclusion bound and the value at ξ = 1 of a stored row; returns its degree (the
-    coefficients above 1e-18 of its size)."""
-    norm = 0.0
-    end = tab[kr, j, r, 0]
+def _finish_rows(tab, kr, j, size_floor):
+    """The exclusion bounds and the values at ξ = 1 of panel j's six stored rows; returns their
+    degree (the coefficients above 1e-18 of a row's size, the largest over the rows). The six
+    rows' sums run interleaved, each in the order of its coefficients (one row at a time is a
+    chain of dependent additions)."""
+    n0 = 0.0
+    n1 = 0.0
+    n2 = 0.0
+    n3 = 0.0
+    n4 = 0.0
+    n5 = 0.0
+    e0 = tab[kr, j, 0, 0]
+    e1 = tab[kr, j, 1, 0]
+    e2 = tab[kr, j, 2, 0]
+    e3 = tab[kr, j, 3, 0]
+    e4 = tab[kr, j, 4, 0]
+    e5 = tab[kr, j, 5, 0]
     for k in range(1, N_COEF):
-        c = tab[kr, j, r, k]
-        norm += abs(c)
-        end += c
-    tab[kr, j, r, NORM] = norm
-    tab[kr, j, r, END] = end
-    size = norm + abs(tab[kr, j, r, 0])
+        c0 = tab[kr, j, 0, k]
+        c1 = tab[kr, j, 1, k]
+        c2 = tab[kr, j, 2, k]
+        c3 = tab[kr, j, 3, k]
+        c4 = tab[kr, j, 4, k]
+        c5 = tab[kr, j, 5, k]
+        n0 += abs(c0)
+        n1 += abs(c1)
+        n2 += abs(c2)
+        n3 += abs(c3)
+        n4 += abs(c4)
+        n5 += abs(c5)
+        e0 += c0
+        e1 += c1
+        e2 += c2
+        e3 += c3
+        e4 += c4
+        e5 += c5
+    tab[kr, j, 0, NORM] = n0
+    tab[kr, j, 1, NORM] = n1
+    tab[kr, j, 2, NORM] = n2
+    tab[kr, j, 3, NORM] = n3
+    tab[kr, j, 4, NORM] = n4
+    tab[kr, j, 5, NORM] = n5
+    tab[kr, j, 0, END] = e0
+    tab[kr, j, 1, END] = e1
+    tab[kr, j, 2, END] = e2
+    tab[kr, j, 3, END] = e3
+    tab[kr, j, 4, END] = e4
+    tab[kr, j, 5, END] = e5
     top = 1
-    for k in range(N_COEF - 1, 0, -1):
-        if abs(tab[kr, j, r, k]) > 1e-18 * max(size, size_floor):
-            top = k + 1
-            break
+    for r in range(N_ROWS):
+        size = tab[kr, j, r, NORM] + abs(tab[kr, j, r, 0])
+        for k in range(N_COEF - 1, top - 1, -1):
+            if abs(tab[kr, j, r, k]) > 1e-18 * max(size, size_floor):
+                top = k + 1
+                break
     return top
 
 
@@ -297,10 +356,7 @@ def _store(tab, kr, j, C, V, degree):
         dv += abs(pvx) + abs(pvv)
         dpx += abs(C[2, k] - pxx * xp - pxv * vp)
         dpv += abs(V[2, k] - pvx * xp - pvv * vp)
-    top = 1
-    for r in range(N_ROWS):
-        top = max(top, _finish_row(tab, kr, j, r, 1e-300))
-    degree[kr, j] = top
+    degree[kr, j] = _finish_rows(tab, kr, j, 1e-300)
     s_x = max(max(abs(tab[kr, j, XX, 0]) + tab[kr, j, XX, NORM], abs(tab[kr, j, XV, 0]) + tab[kr, j, XV, NORM]), 1.0)
     s_v = max(max(abs(tab[kr, j, VX, 0]) + tab[kr, j, VX, NORM], abs(tab[kr, j, VV, 0]) + tab[kr, j, VV, NORM]), 1.0)
     s_px = max(abs(tab[kr, j, XP, 0]) + tab[kr, j, XP, NORM], 1.0)
@@ -341,40 +397,36 @@ def build_tables(par, harm, t0, n_panels):
     degree = np.zeros((2, n_panels), dtype=np.int64)
     W = np.empty(n_t)
     F = np.empty(n_t)
-    X = np.empty((3, n_t))
-    C = np.empty((3, n_t))
-    V = np.empty((3, n_t))
-    Cf = np.empty((2, n_t))  # free flight's homogeneous x and v series, panel-independent
-    Vf = np.empty((2, n_t))
+    # Rows 0-2: contact's solutions from (1, 0), (0, 1) and from rest under f; row 3: free
+    # flight's particular solution from rest (its homogeneous pair is the same on every panel).
+    X = np.zeros((4, n_t))
+    C = np.empty((4, n_t))
+    V = np.empty((4, n_t))
+    Cf = np.empty((3, n_t))  # free flight's x and v series: the homogeneous pair, then p
+    Vf = np.empty((3, n_t))
     M = np.empty((n_t, n_t))
     monomial_matrix(M)
-    tail = 0.0
+    # Free flight's homogeneous pair, once (x0 = 1; x1 = (1 - exp(-2ζ(t - tc))) / 2ζ + ...).
+    _taylor_solution(X, 0, 1.0, 0.0, 0, s, zeta, W, F, False)
+    _taylor_solution(X, 1, 0.0, 1.0, 0, s, zeta, W, F, False)
+    tail = _chebyshev_of_taylor(X, C, M)
+    for q in range(2):
+        _velocity_of(C, q, s, V)
+        for k in range(n_t):
+            Cf[q, k] = C[q, k]
+            Vf[q, k] = V[q, k]
     for j in range(n_panels):
         _taylor_of_forcing(tau0 + (j + 0.5) * h, s, par, harm, W, F)
-        # Contact: three solutions.
         _contact_solutions(X, s, zeta, W, F)
-        for q in range(3):
-            tail = max(tail, _chebyshev_of_taylor(X, q, C, M))
+        _taylor_solution(X, 3, 0.0, 0.0, 0, s, zeta, W, F, True)
+        tail = max(tail, _chebyshev_of_taylor(X, C, M))
+        for q in range(4):
             _velocity_of(C, q, s, V)
         tail = max(tail, _store(tab, 1, j, C, V, degree))
-        # Free flight: the homogeneous pair once, the particular solution on every panel.
-        if j == 0:
-            _taylor_solution(X, 0, 1.0, 0.0, 0, s, zeta, W, F, False)
-            _taylor_solution(X, 1, 0.0, 1.0, 0, s, zeta, W, F, False)
-            for q in range(2):
-                tail = max(tail, _chebyshev_of_taylor(X, q, C, M))
-                _velocity_of(C, q, s, V)
-                for k in range(n_t):
-                    Cf[q, k] = C[q, k]
-                    Vf[q, k] = V[q, k]
-        for q in range(2):
-            for k in range(n_t):
-                C[q, k] = Cf[q, k]
-                V[q, k] = Vf[q, k]
-        _taylor_solution(X, 2, 0.0, 0.0, 0, s, zeta, W, F, True)
-        tail = max(tail, _chebyshev_of_taylor(X, 2, C, M))
-        _velocity_of(C, 2, s, V)
-        tail = max(tail, _store(tab, 0, j, C, V, degree))
+        for k in range(n_t):
+            Cf[2, k] = C[3, k]
+            Vf[2, k] = V[3, k]
+        tail = max(tail, _store(tab, 0, j, Cf, Vf, degree))
         if j == 0 and tail > TABLE_TOL:
             break
     if tail <= TABLE_TOL:
@@ -420,6 +472,16 @@ def _exit_target(r, x):
     if x < -1.0:
         return -1.0
     return 0.0
+
+
+@jit_inline
+def _inside(r, a0, rad):
+    """Whether x = u - r in [a0 - rad, a0 + rad] keeps u inside region r."""
+    if r == 1:
+        return a0 - rad > 0.0
+    if r == -1:
+        return a0 + rad < 0.0
+    return a0 + rad < 1.0 and a0 - rad > -1.0
 
 
 @jit_inline
@@ -821,7 +883,8 @@ def propagate_tables(y0, t0, n_periods, tail, par, harm, tab, degree, max_steps,
         j = 0
         while j <= j_last:
             # 0. The panels ahead on which the cheap bound shows that nothing happens, in a loop
-            # of their own (the general body below costs 45 ns a panel for what takes 8 here),
+            # of their own (measured on a motion that never leaves contact: 14 ns a panel here,
+            # 46 ns through the general body below),
             # up to the next panel with a sample, the run's last panel if it is partial, or the
             # budget of panels.
             j_stop = j_last + 1 if xi_last == 1.0 else j_last
@@ -844,13 +907,7 @@ def propagate_tables(y0, t0, n_periods, tail, par, harm, tab, degree, max_steps,
                     rad = (abs(cx) * tab[kr, j_run, XX, NORM] + abs(cv) * tab[kr, j_run, XV, NORM]
                            + tab[kr, j_run, XP, NORM])
                     rad += _BOUND_SLACK * (abs(a0) + rad)
-                    if r == 1:
-                        inside = a0 - rad > 0.0
-                    elif r == -1:
-                        inside = a0 + rad < 0.0
-                    else:
-                        inside = a0 + rad < 1.0 and a0 - rad > -1.0
-                    if not inside or a0 + rad + r > p_max or a0 - rad + r < p_min:
+                    if not _inside(r, a0, rad) or a0 + rad + r > p_max or a0 - rad + r < p_min:
                         break
                     ex0 = tab[kr, j_run, XX, END]
                     ex1 = tab[kr, j_run, XV, END]
@@ -910,12 +967,7 @@ def propagate_tables(y0, t0, n_periods, tail, par, harm, tab, degree, max_steps,
                     a0 = cx * tab[kr, j, XX, 0] + cv * tab[kr, j, XV, 0] + tab[kr, j, XP, 0]
                     rad = abs(cx) * tab[kr, j, XX, NORM] + abs(cv) * tab[kr, j, XV, NORM] + tab[kr, j, XP, NORM]
                     rad += _BOUND_SLACK * (abs(a0) + rad)
-                    if r == 1:
-                        fast = a0 - rad > 0.0
-                    elif r == -1:
-                        fast = a0 + rad < 0.0
-                    else:
-                        fast = a0 + rad < 1.0 and a0 - rad > -1.0
+                    fast = _inside(r, a0, rad)
                     if fast and (a0 + rad + r > p_max or a0 - rad + r < p_min):
                         # u may pass its extremes so far: only if it turns on the panel.
                         b0 = cx * tab[kr, j, VX, 0] + cv * tab[kr, j, VV, 0] + tab[kr, j, VP, 0]

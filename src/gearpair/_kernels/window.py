@@ -22,7 +22,7 @@ from .propagator import N_ROWS, ROW, prepare, propagate_tables
 
 # A constant passed to another kernel is wrapped in np.int64(...): numba types a bare literal
 # argument as its own type (Literal[int](1)) and compiles the whole callee once more for it
-# (measured: the DOP853 kernel and this one were each compiled twice, ~20 s of a cold start).
+# (the numba cache held two copies of the propagator, the DOP853 kernel and window_kernel).
 
 
 @jit
