@@ -238,19 +238,35 @@ def _chebyshev_of_taylor(X, C, M):
 
 
 @jit_inline
-def _velocity_of(C, q, s, V):
-    """V[q] = the Chebyshev series of dx/dt = (dx/dξ) / s for x = C[q] (n_t - 1 coefficients, then 0)."""
+def _velocities(C, s, V):
+    """V[q] = the Chebyshev series of dx/dt = (dx/dξ) / s for x = C[q] (n_t - 1 coefficients, then
+    0), for the four rows q < 4 at once: the derivative's backward recurrences interleaved (each
+    alone is a chain of dependent additions)."""
     n_t = C.shape[1]
     m = n_t - 1
-    d_next = 0.0
-    d_next2 = 0.0
+    a1 = 0.0  # d_{k+1} of row 0, 1, 2, 3
+    b1 = 0.0
+    c1 = 0.0
+    e1 = 0.0
+    a2 = 0.0  # d_{k+2}
+    b2 = 0.0
+    c2 = 0.0
+    e2 = 0.0
     for k in range(m - 1, -1, -1):
-        d = d_next2 + 2.0 * (k + 1) * C[q, k + 1]
-        V[q, k] = d / s
-        d_next2 = d_next
-        d_next = d
-    V[q, 0] *= 0.5
-    V[q, m] = 0.0
+        w = 2.0 * (k + 1)
+        a = a2 + w * C[0, k + 1]
+        b = b2 + w * C[1, k + 1]
+        c = c2 + w * C[2, k + 1]
+        e = e2 + w * C[3, k + 1]
+        V[0, k] = a / s
+        V[1, k] = b / s
+        V[2, k] = c / s
+        V[3, k] = e / s
+        a2, b2, c2, e2 = a1, b1, c1, e1
+        a1, b1, c1, e1 = a, b, c, e
+    for q in range(4):
+        V[q, 0] *= 0.5
+        V[q, m] = 0.0
 
 
 @jit_inline
@@ -410,8 +426,8 @@ def build_tables(par, harm, t0, n_panels):
     _taylor_solution(X, 0, 1.0, 0.0, 0, s, zeta, W, F, False)
     _taylor_solution(X, 1, 0.0, 1.0, 0, s, zeta, W, F, False)
     tail = _chebyshev_of_taylor(X, C, M)
+    _velocities(C, s, V)
     for q in range(2):
-        _velocity_of(C, q, s, V)
         for k in range(n_t):
             Cf[q, k] = C[q, k]
             Vf[q, k] = V[q, k]
@@ -420,8 +436,7 @@ def build_tables(par, harm, t0, n_panels):
         _contact_solutions(X, s, zeta, W, F)
         _taylor_solution(X, 3, 0.0, 0.0, 0, s, zeta, W, F, True)
         tail = max(tail, _chebyshev_of_taylor(X, C, M))
-        for q in range(4):
-            _velocity_of(C, q, s, V)
+        _velocities(C, s, V)
         tail = max(tail, _store(tab, 1, j, C, V, degree))
         for k in range(n_t):
             Cf[2, k] = C[3, k]
