@@ -95,12 +95,22 @@ def main() -> None:
             sys.exit(subprocess.call([sys.executable, "-m", "benchmarks.profile_propagator", *sys.argv[1:]], env=env))
 
     from gearpair import preset, simulate
-    from gearpair.integrate import propagator_tables
 
     model = preset("fig10", omega=0.2205)
     t = time.perf_counter()
     simulate(model, 0.0, 0.0, transient=10, periods=1, samples_per_period=0)
-    print(f"compiled in {time.perf_counter() - t:.0f} s; {write_perf_map()} functions mapped")
+    perf_map = Path(f"/tmp/perf-{os.getpid()}.map")
+    try:
+        print(f"compiled in {time.perf_counter() - t:.0f} s; {write_perf_map()} functions mapped")
+        _sample(model, args.seconds)
+    finally:
+        perf_map.unlink(missing_ok=True)  # perf has read it by now: leave nothing behind
+
+
+def _sample(model, seconds: float) -> None:
+    """Sample ``seconds`` of the Fig. 10 runs with perf and print each function's share."""
+    from gearpair import simulate
+    from gearpair.integrate import propagator_tables
 
     def run():
         propagator_tables.cache_clear()
@@ -109,7 +119,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         data = Path(tmp) / "perf.data"
         perf = subprocess.Popen(["perf", "record", "-q", "-o", str(data), "-p", str(os.getpid()), "--", "sleep",
-                                 str(args.seconds)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                                 str(seconds)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         done = threading.Event()
         runs = [0]
 
@@ -142,4 +152,8 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except KeyboardInterrupt:
+        print("profile_propagator: stopped", file=sys.stderr)
+        sys.exit(130)
