@@ -54,12 +54,12 @@ def run(args) -> int:
     report = reproduce(args.names, args.out, quick=args.quick, overwrite=args.overwrite,
                        log=lambda text: print(text, file=sys.stderr, flush=True))
     counts = report.verdicts()
-    print(f"{len(report.figures)} panels in {report.seconds:.0f} s: {counts['supported']} claims supported, "
-          f"{counts['contradicted']} contradicted; wrote {report.folder}/index.html and checks.json")
-    for f in report.figures:
-        for c in f["claims"]:
-            if c["verdict"] == "contradicted":
-                print(f"  {f['name']}: contradicted: {c['claim']} — {c['measured']}")
+    print(f"{len(report.figures)} panels in {report.seconds:.0f} s, {sum(counts.values())} distinct claims: "
+          + ", ".join(f"{n} {v}" for v, n in counts.items())
+          + f"; wrote {report.folder}/index.html and checks.json")
+    for c in report.document()["claims"]:
+        if c["verdict"] != "supported":
+            print(f"  {', '.join(c['panels'])}: {c['verdict']}: {c['claim']} — {c['measured']}")
     if report.failed:
         print(f"gearpair: {len(report.failed)} panel(s) failed: {', '.join(report.failed)} (see checks.json)",
               file=sys.stderr)

@@ -13,11 +13,51 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["Claim", "claim", "points", "share", "peak", "coexisting", "bend", "gap_to_dots",
+__all__ = ["Claim", "Shift", "claim", "above", "both", "VERDICTS", "ERROR_BARS", "points", "share", "peak", "coexisting", "bend", "gap_to_dots",
            "RESONANCE_SIGMA"]
 
 RESONANCE_SIGMA = 3.0
 """Eq. 3, Ω = 1 + εσ with σ = O(1): the resonance range is taken as |Ω - 1| <= 3ε."""
+
+
+VERDICTS = ("supported", "supported at a shifted value", "undecided", "contradicted")
+"""The four verdicts, in the order the report lists them."""
+
+ERROR_BARS = 2.0
+"""How many error bars (standard errors) a measurement must clear a rule's threshold by to
+decide it: within ±2 standard errors of the threshold the verdict is `undecided`."""
+
+
+@dataclass(frozen=True)
+class Shift:
+    """Where the model has the phenomenon a claim puts at one value of a parameter.
+
+    Attributes
+    ----------
+    parameter : str
+        The parameter, as the paper writes it (Ω).
+    paper : float
+        The paper's value.
+    model : float or None
+        The model's value, found by the same measure the rule applies at the paper's value
+        (None: not found in the range searched).
+    how : str
+        How the model's value was found, in words.
+    """
+
+    parameter: str
+    paper: float
+    model: float | None
+    how: str = ""
+
+    @property
+    def relative(self) -> float | None:
+        """(model - paper) / paper."""
+        return None if self.model is None else (self.model - self.paper) / self.paper
+
+    def as_dict(self) -> dict:
+        return {"parameter": self.parameter, "paper": self.paper, "model": self.model,
+                "relative_shift": self.relative, "how": self.how}
 
 
 @dataclass(frozen=True)
@@ -32,30 +72,81 @@ class Claim:
         The rule that decides it, in words (the code is the function that computed ``holds``).
     values : dict
         The numbers the rule was applied to (JSON-able).
-    holds : bool
-        The rule's outcome.
+    holds : bool or None
+        The rule's outcome at the paper's value; None when a measurement's error bar straddles
+        the rule's threshold (`undecided`).
     measured : str
         What was found, in words, with the deciding numbers.
+    key : str
+        The claim's identity: a claim shown by several panels is one claim, counted once.
+    panels : tuple of str
+        Every panel that shows it.
+    shift : Shift or None
+        Where the rule was also applied at the model's value of the paper's parameter.
+    holds_shifted : bool or None
+        The rule's outcome there.
     """
 
     claim: str
     rule: str
     values: dict = field(hash=False)
-    holds: bool
+    holds: bool | None
     measured: str
+    key: str = ""
+    panels: tuple = ()
+    shift: Shift | None = None
+    holds_shifted: bool | None = None
 
     @property
     def verdict(self) -> str:
-        return "supported" if self.holds else "contradicted"
+        """`supported` when the rule holds at the paper's value; `supported at a shifted value`
+        when it fails there and holds at the model's value; `undecided` when an error bar
+        straddles the threshold (at the paper's value, or at the model's where it fails at the
+        paper's); `contradicted` otherwise."""
+        if self.holds:
+            return "supported"
+        if self.shift is not None and self.shift.model is not None and self.holds_shifted:
+            return "supported at a shifted value"
+        if self.holds is None or (self.shift is not None and self.holds_shifted is None
+                                  and self.shift.model is not None):
+            return "undecided"
+        return "contradicted"
 
     def as_dict(self) -> dict:
-        return {"claim": self.claim, "verdict": self.verdict, "measured": self.measured, "rule": self.rule,
-                "values": _jsonable(self.values)}
+        out = {"key": self.key, "claim": self.claim, "verdict": self.verdict, "measured": self.measured,
+               "rule": self.rule, "panels": list(self.panels), "values": _jsonable(self.values)}
+        if self.shift is not None:
+            out["shift"] = _jsonable(self.shift.as_dict())
+        return out
 
 
-def claim(text: str, rule: str, values: dict, holds, measured: str) -> Claim:
-    """A `Claim`, its outcome forced to a plain bool (a numpy bool is not JSON)."""
-    return Claim(text, rule, values, bool(holds), measured)
+def claim(text: str, rule: str, values: dict, holds, measured: str, *, key: str = "", panels=(),
+          shift: Shift | None = None, holds_shifted=None) -> Claim:
+    """A `Claim`, its outcomes forced to plain bools (a numpy bool is not JSON) or None."""
+    tri = lambda x: None if x is None else bool(x)  # noqa: E731
+    return Claim(text, rule, values, tri(holds), measured, key, tuple(panels), shift, tri(holds_shifted))
+
+
+def above(value: float, error: float, threshold: float = 0.0, bars: float = ERROR_BARS) -> bool | None:
+    """Whether ``value`` exceeds ``threshold``, given its error bar: True when value - bars·error
+    > threshold, False when value + bars·error < threshold, None (undecided) when the interval
+    straddles it (or the value is not finite)."""
+    if not (np.isfinite(value) and np.isfinite(error)):
+        return None
+    if value - bars * error > threshold:
+        return True
+    if value + bars * error < threshold:
+        return False
+    return None
+
+
+def both(*outcomes) -> bool | None:
+    """Three-valued 'and': False if any is False, else None if any is undecided, else True."""
+    if any(x is False for x in outcomes):
+        return False
+    if any(x is None for x in outcomes):
+        return None
+    return True
 
 
 def _jsonable(x):

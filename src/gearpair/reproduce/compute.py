@@ -40,16 +40,33 @@ class Settings:
         return asdict(self)
 
 
+# The windows of Fig. 10 and 11 (history_periods, lifetime_*) are the same at both resolutions:
+# what they measure on a chaotic orbit (how many regular intervals, how long a transient lasts)
+# moves with the window's length, so a shorter quick window would change verdicts, not just
+# drawing; they cost seconds.
 QUICK = Settings(seeds=8, max_period=2, max_branches=8, max_points=600, accuracy=4e-3, dots=30, dot_transient=300,
-                 starts=3, start_omegas=3, lyapunov_periods=4000, history_transient=1000, history_periods=1500,
-                 lifetime_periods=30000, lifetime_starts=3)
+                 starts=3, start_omegas=3, lyapunov_periods=4000, history_transient=1000, history_periods=6000,
+                 lifetime_periods=30000, lifetime_starts=5)
 FULL = Settings(seeds=24, max_period=2, max_branches=24, max_points=None, accuracy=1e-3, dots=80, dot_transient=600,
-                starts=5, start_omegas=6, lyapunov_periods=20000, history_transient=1000, history_periods=4000,
+                starts=5, start_omegas=6, lyapunov_periods=20000, history_transient=1000, history_periods=6000,
                 lifetime_periods=30000, lifetime_starts=5)
 
 
 CASCADE_TARGETS = (0.226, 0.22195, 0.2215, 0.221314, 0.2205, 0.2203)
 """The Ω of Fig. 10's panels, and 0.2205, where the chaotic attractor the lifetimes start on lives."""
+
+BAND = 1.55
+"""|u| the n = 4 cascade's motions stay within (n = 4 at 0.2215: u in [-1.492, 1.470]; the banded
+chaos at its end: [-1.494, 1.474]); the large chaotic attractor beyond its crisis reaches 1.7."""
+
+CRISIS_SEARCH = (0.2213, 0.2212)
+"""Where the crisis of the n = 4 cascade is looked for (the paper's value 0.221314 just above)."""
+
+CRISIS_PERIODS = 3000
+"""Periods a motion must stay within `BAND` to count as still on the cascade's band."""
+
+SECOND_CRISIS_GRID = (0.2206, 0.2205, 0.2204, 0.2203, 0.2202, 0.2201, 0.2200, 0.2199)
+"""Ω at which the lifetime of the chaos is measured, to locate the second crisis (back to n = 1)."""
 
 
 def omega_range(name: str) -> tuple[float, float]:
@@ -217,3 +234,102 @@ class Context:
             return rows
 
         return self._cached(("starts", name, tuple(omegas)), compute)
+
+    # Fig. 10: the crises ---------------------------------------------------------------------
+    def escapes(self, omega: float, start, periods: int = CRISIS_PERIODS):
+        """Integrate ``periods`` periods at Ω from ``start``: (period of the first |u| > `BAND`,
+        or None if it stays within; the state at the end)."""
+        from ..integrate import simulate
+
+        tr = simulate(preset("fig10", omega=omega), *start, transient=0, periods=periods, samples_per_period=32)
+        out = np.flatnonzero(np.abs(tr.u) > BAND)
+        return (None if out.size == 0 else int((tr.t[out[0]] - tr.t[0]) / tr.model.period)), tuple(tr.y_end)
+
+    def crisis(self) -> dict:
+        """The boundary crisis that ends the n = 4 cascade, as the paper's procedure meets it.
+
+        Along the cascade's grid (Ω decreased gradually) the last value whose state stays within
+        `BAND` for `CRISIS_PERIODS` periods starts a march down in steps of 1e-6, then 1e-7 and
+        1e-8 from the lowest Ω where the band still held, each step started from the state the
+        previous one ended on (the paper's gradual decrease, finer): the crisis is where the
+        band, followed, is left for the large chaotic attractor. Returns the crisis Ω (the upper
+        end of the final bracket: the lowest Ω where the band held), the bracket, and ``below``:
+        the highest grid value below the crisis, where Figs. 10(d, e) and 11 are drawn for the
+        model."""
+
+        def compute():
+            hi, lo = CRISIS_SEARCH
+            grid = [w for w in self._cascade_grid() if lo <= w <= hi]
+            state, held = None, None
+            for w in grid:  # descending
+                escape, _ = self.escapes(w, self.cascade(w))
+                if escape is not None:
+                    below = w
+                    break
+                state, held = self.cascade(w), w
+            else:
+                raise RuntimeError(f"the n = 4 cascade's band holds down to Ω = {lo}: no crisis in {CRISIS_SEARCH}")
+            if held is None:
+                raise RuntimeError(f"the motion is off the cascade's band already at Ω = {hi}")
+            # The grid's step (1e-5) can leave the band's basin before the band itself is gone
+            # (the two attractors coexist just above the crisis), and so can any jump in Ω: the
+            # band is followed down in steps of 1e-6, then 1e-7 and 1e-8 from the last Ω where
+            # it held, each step from the state the previous one ended on.
+            top, bottom = held, None
+            for step in (1e-6, 1e-7, 1e-8):
+                w = top - step
+                while w > lo:
+                    escape, end = self.escapes(w, state)
+                    if escape is not None:
+                        bottom = w
+                        break
+                    top, state = w, end
+                    w = top - step
+                if bottom is None:
+                    raise RuntimeError(f"the n = 4 cascade's band, followed, holds down to Ω = {lo}: no crisis in "
+                                       f"{CRISIS_SEARCH}")
+            below = max(w for w in grid if w < top)
+            return {"omega": top, "bracket": (bottom, top), "grid_bracket": (below, held), "below": below,
+                    "band": BAND, "periods": CRISIS_PERIODS}
+
+        return self._cached(("crisis",), compute)
+
+    def _cascade_grid(self):
+        self.cascade(CASCADE_TARGETS[0])
+        return sorted(self._cache[("cascade",)], reverse=True)
+
+    def chaos_window(self, omega: float) -> dict:
+        """How long the motion the cascade reached at Ω stays chaotic, and λ1 over that part.
+
+        The lifetime (periods until the section settles, `transient_lifetime`) is measured from
+        the cascade's state; λ1 is averaged over the periods before it (all of
+        ``lyapunov_periods`` when the motion does not settle within ``lifetime_periods``), so
+        the window holds the chaotic motion and not the end of a transient."""
+        from ..dynamics.lyapunov import lyapunov_exponents
+        from ..dynamics.transients import transient_lifetime
+
+        s = self.settings
+        start = self.cascade(omega)
+
+        def compute():
+            model = preset("fig10", omega=omega)
+            life = transient_lifetime(model, *start, max_periods=s.lifetime_periods)
+            periods = s.lyapunov_periods if life is None else max(16, int(0.9 * life))
+            lam = lyapunov_exponents(model, *start, transient=0, periods=periods)
+            return {"lifetime": life, "periods": periods, "lambda1": float(lam.exponents[0]),
+                    "error": float(lam.error[0])}
+
+        return self._cached(("chaos_window", omega), compute)
+
+    def second_crisis(self) -> dict:
+        """The crisis that ends the chaotic attractor (the return to n = 1): lifetimes of the
+        chaos at each Ω of `SECOND_CRISIS_GRID`, from states on the chaotic attractor of
+        Ω = 0.2206; the crisis lies between the lowest Ω where every start stays chaotic for
+        ``lifetime_periods`` and the next one below (None when the grid does not bracket it)."""
+        rows = {w: self.lifetimes("fig10", w, 0.2206) for w in SECOND_CRISIS_GRID}
+        chaotic = [w for w in SECOND_CRISIS_GRID if all(x is None for x in rows[w])]
+        lowest = min(chaotic, default=None)
+        below = [w for w in SECOND_CRISIS_GRID if lowest is not None and w < lowest]
+        bracket = (max(below), lowest) if below else None
+        return {"lifetimes": rows, "bracket": bracket,
+                "omega": None if bracket is None else 0.5 * sum(bracket)}

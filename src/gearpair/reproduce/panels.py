@@ -11,6 +11,7 @@ no backend.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
@@ -19,6 +20,7 @@ from ..plotting.response import TYPE_COLOURS, draw_response, legend_handles, tit
 from ..presets import PRESETS, preset
 from .claims import RESONANCE_SIGMA, bend, claim, coexisting, gap_to_dots, peak, points, share
 from .compute import Context
+from .route import FIG10_CLAIMS, draw_fig10, draw_fig11, fig11_claims
 
 __all__ = ["PANELS", "Panel", "PanelResult", "GROUPS"]
 
@@ -36,7 +38,12 @@ class PanelResult:
 class Panel:
     name: str
     title: str  # the caption, with every parameter that differs between panels
-    make: object  # Context -> PanelResult
+    draw: object  # Context -> (Figure, Dataset)
+    claims: object  # Context -> list of Claim: computed without drawing (the verdicts alone)
+
+    def make(self, ctx: Context) -> PanelResult:
+        figure, data = self.draw(ctx)
+        return PanelResult(figure, data, self.claims(ctx))
 
 
 # Drawing and data helpers ---------------------------------------------------------------------
@@ -132,13 +139,12 @@ def _pct(x: float) -> str:
 # Fig. 4: the constant forcing ---------------------------------------------------------------
 
 def _fig4(name: str, f0_text: str):
-    def make(ctx: Context) -> PanelResult:
+    def draw(ctx: Context):
         exact, approx = ctx.exact(name), ctx.approximate(name)
         fig = _response_figure(_title(name, f"effect of the constant forcing, f0 = {f0_text}"), exact, approx)
-        data = _dataset(name, _diagram_vars("exact", exact) | _diagram_vars("analytic", approx))
-        return PanelResult(fig, data, FIG4_CLAIMS[name](ctx))
+        return fig, _dataset(name, _diagram_vars("exact", exact) | _diagram_vars("analytic", approx))
 
-    return make
+    return draw
 
 
 def _fig4a_claims(ctx, near: float = 1.0):
@@ -149,7 +155,8 @@ def _fig4a_claims(ctx, near: float = 1.0):
         claim("For relatively large values of f0, only type I periodic motions, involving no gear-teeth impacts, "
               "are possible.", "no point of any exact branch is of type II, III or IV",
               {"points": len(p["omega"]), "impacting_points": impacting}, impacting == 0,
-              f"{impacting} of {len(p['omega'])} exact periodic points involve impacts"),
+              f"{impacting} of {len(p['omega'])} exact periodic points involve impacts", key="fig4a-type-I-only",
+              panels=("fig4a",)),
         resonance_claim(d, near),
     ]
 
@@ -160,10 +167,11 @@ def resonance_claim(diagram, near: float = 1.0):
     return claim(f"For this type of motions, the resonance occurs in the vicinity of Ω = {near:g}, since the system "
                  "is essentially linear.", f"the largest stable type I u_max lies within 0.1 of Ω = {near:g}",
                  {"omega_peak": omega_peak, "u_max_peak": u_peak}, abs(omega_peak - near) <= 0.1,
-                 f"the type I peak u_max = {u_peak:.4g} is at Ω = {omega_peak:.4g}")
+                 f"the type I peak u_max = {u_peak:.4g} is at Ω = {omega_peak:.4g}", key="fig4a-resonance",
+                 panels=("fig4a",))
 
 
-def _fig4b(ctx: Context) -> PanelResult:
+def _fig4b(ctx: Context):
     from matplotlib.lines import Line2D
 
     fig, ax = _figure()
@@ -183,43 +191,47 @@ def _fig4b(ctx: Context) -> PanelResult:
     for name, tag in (("fig4b-0.6", "f0_0.6"), ("fig4b-0.3", "f0_0.3")):
         variables |= _diagram_vars(f"exact_{tag}", ctx.exact(name)) | _diagram_vars(f"analytic_{tag}",
                                                                                    ctx.approximate(name))
-    return PanelResult(fig, _dataset("fig4b", variables), _fig4b_claims(ctx))
+    return fig, _dataset("fig4b", variables)
+
+
+def _withdrawal_claim(ctx):
+    """Figs. 4(a-c): one sentence, judged over the four values of f0 the panels draw."""
+    f0s = (("fig4a", 0.75), ("fig4b-0.6", 0.6), ("fig4b-0.3", 0.3), ("fig4c", 0.075))
+    shares = {f0: share(ctx.exact(name), ("I",)) for name, f0 in f0s}
+    impacts = {f0: {t: share(ctx.exact(name), (t,)) for t in ("II", "III")} for name, f0 in f0s[2:]}
+    order = [shares[f0] for _, f0 in f0s]
+    holds = (all(a >= b - 1e-9 for a, b in zip(order, order[1:])) and order[-1] < order[0]
+             and all(min(v.values()) > 0 for v in impacts.values()))
+    return claim("As the value of f0 decreases, the type I motions withdraw gradually, giving way to type II and III "
+                 "motions.", "the share of the Ω range with a stable type I motion does not grow as f0 falls "
+                 "(0.75, 0.6, 0.3, 0.075) and falls from first to last, and stable type II and III motions exist at "
+                 "f0 = 0.3 and 0.075", {"type_I_share": shares, "type_II_III_share": impacts}, holds,
+                 "stable type I over " + ", ".join(f"{_pct(shares[f0])} at f0 = {f0}" for _, f0 in f0s)
+                 + "; stable type II and III over " + ", ".join(
+                     f"{_pct(v['II'])} and {_pct(v['III'])} at f0 = {f0}" for f0, v in impacts.items()),
+                 key="fig4-type-I-withdraws", panels=("fig4a", "fig4b", "fig4c"))
 
 
 def _fig4b_claims(ctx):
-    f0s = (("fig4a", 0.75), ("fig4b-0.6", 0.6), ("fig4b-0.3", 0.3))
-    shares = {f0: share(ctx.exact(name), ("I",)) for name, f0 in f0s}
     low = ctx.exact("fig4b-0.3")
-    impacts = {t: share(low, (t,), stable=None) for t in ("II", "III")}
-    order = [shares[f0] for _, f0 in f0s]
     soft, hard = bend(low, "II"), bend(low, "III")
     n_stable, at = coexisting(low)
     return [
-        claim("As the value of f0 decreases, the type I motions withdraw gradually, giving way to type II and III "
-              "motions.", "the share of the Ω range with a stable type I motion does not grow as f0 falls "
-              "(0.75, 0.6, 0.3), and type II and III branches exist at f0 = 0.3",
-              {"type_I_share": shares, "share_at_0.3": impacts},
-              all(a >= b - 1e-9 for a, b in zip(order, order[1:])) and min(impacts.values()) > 0,
-              "stable type I over " + ", ".join(f"{_pct(shares[f0])} at f0 = {f0}" for _, f0 in f0s)
-              + f"; at f0 = 0.3 type II covers {_pct(impacts['II'])} and type III {_pct(impacts['III'])}"),
+        _withdrawal_claim(ctx),
         claim("The type II solution branches exhibit softening behavior, while the type III branches present "
               "hardening behavior.", "along the f0 = 0.3 branches u_max correlates negatively with Ω on type II "
               "points and positively on type III points", {"correlation_II": soft, "correlation_III": hard},
-              soft < 0 < hard, f"correlation of u_max with Ω: {soft:+.2f} on type II, {hard:+.2f} on type III"),
+              soft < 0 < hard, f"correlation of u_max with Ω: {soft:+.2f} on type II, {hard:+.2f} on type III",
+              key="fig4b-bending", panels=("fig4b",)),
         claim("As a result of the bending in the solution branches, multiple stable solutions may coexist, making "
               "possible the appearance of classical jump phenomena.", "at some Ω of the f0 = 0.3 diagram at "
               "least two stable motions coexist", {"most_stable": n_stable, "omega": at}, n_stable >= 2,
-              f"{n_stable} stable motions coexist at Ω = {at:.4g}"),
+              f"{n_stable} stable motions coexist at Ω = {at:.4g}", key="fig4b-coexistence", panels=("fig4b",)),
     ]
 
 
 def _fig4c_claims(ctx):
-    d = ctx.exact("fig4c")
-    stable = {t: share(d, (t,)) for t in ("I", "II", "III")}
-    return [claim("As the value of f0 decreases, the type I motions withdraw gradually, giving way to type II and "
-                  "III motions (f0 = 0.075).", "stable type II and stable type III motions both exist",
-                  {"stable_share": stable}, stable["II"] > 0 and stable["III"] > 0,
-                  ", ".join(f"stable type {t} over {_pct(x)} of the range" for t, x in stable.items()))]
+    return [_withdrawal_claim(ctx)]
 
 
 def _fig4d_claims(ctx):
@@ -244,11 +256,8 @@ def _fig4d_claims(ctx):
               f"{periodic_ii} end on a periodic type II motion and {one_sided_chaos} on a non-periodic motion with "
               f"impacts on one side only; λ1 = {lyap[0.8]:+.3f} at Ω = 0.8, {lyap[1.0]:+.3f} at 1.0"
               + (" (chaotic: what the paper draws as type II there is a chaotic attractor of single-sided impacts)"
-                 if one_sided_chaos and min(lyap.values()) > 0 else "")),
+                 if one_sided_chaos and min(lyap.values()) > 0 else ""), key="fig4d-type-II", panels=("fig4d",)),
     ]
-
-
-FIG4_CLAIMS = {"fig4a": _fig4a_claims, "fig4c": _fig4c_claims, "fig4d": _fig4d_claims}
 
 
 # Fig. 5: the method against direct integration ------------------------------------------------
@@ -264,26 +273,32 @@ def _agreement_claim(name: str, ctx: Context, text: str):
     return claim(text, f"every period-1 dot of direct integration with |Ω - 1| <= {RESONANCE_SIGMA:g}ε lies within "
                  "5 % in u_max of a stable curve of the paper's method",
                  {"largest_relative_gap": gap, "dots_compared": n, "omega_window": window}, n > 0 and gap <= 0.05,
-                 f"largest gap {_pct(gap)} over {n} dots in Ω = [{window[0]:.3g}, {window[1]:.3g}]")
+                 f"largest gap {_pct(gap)} over {n} dots in Ω = [{window[0]:.3g}, {window[1]:.3g}]",
+                 key=f"{'fig5a' if name == 'fig5' else name}-agreement", panels=("fig5a" if name == "fig5" else name,))
 
 
-def _fig5a(ctx: Context) -> PanelResult:
+def _fig5a(ctx: Context):
     name = "fig5"
     exact, approx, dots = ctx.exact(name), ctx.approximate(name), ctx.dots(name)
     fig = _response_figure("Fig. 5(a): the paper's method against direct integration (dots), f0 = 0.3\n"
                            + title_model(preset(name)), exact, approx, dots)
     data = _dataset("fig5a", _diagram_vars("exact", exact) | _diagram_vars("analytic", approx)
                     | _dots_vars("direct", dots))
-    at = [str(t) for t in _types_at(exact, 0.61)]
-    claims = [
+    return fig, data
+
+
+def _fig5a_claims(ctx: Context):
+    name = "fig5"
+    at = [str(t) for t in _types_at(ctx.exact(name), 0.61)]
+    return [
         _agreement_claim(name, ctx, "The agreement between the analytical and the numerical results (dots) in the "
                          "frequency range expressed by equation (3) is quite good."),
         claim("This forcing value (f0 = 0.3) was chosen because it gives rise to type I, II and III motions "
               "(at Ω = 0.61).", "the exact diagram has stable motions of types I, II and III at Ω = 0.61",
               {"stable_types_at_0.61": at}, {"I", "II", "III"} <= set(at),
-              f"stable motions at Ω = 0.61: types {', '.join(sorted(at)) or 'none'}"),
+              f"stable motions at Ω = 0.61: types {', '.join(sorted(at)) or 'none'}", key="fig5a-types",
+              panels=("fig5a",)),
     ]
-    return PanelResult(fig, data, claims)
 
 
 def _types_at(diagram, omega: float) -> list:
@@ -295,52 +310,66 @@ def _types_at(diagram, omega: float) -> list:
     return found
 
 
-def _fig5_history(motion: str):
-    def make(ctx: Context) -> PanelResult:
-        from ..periodic import analytic
+def _fig5_state(motion: str):
+    """The paper's method's stable period-1 motion of a type at Ω = 0.61 (None if it has none),
+    and the direct integration started on its state."""
+    from ..periodic import analytic
 
-        model = preset("fig5", omega=0.61)
-        solver = {"I": analytic.type1_steady_states, "II": analytic.type2_steady_states,
-                  "III": analytic.type3_steady_states}[motion]
-        kwargs = {} if motion == "I" else {"periods": (1,)}
-        found = [s for s in solver(model, **kwargs) if s.valid and s.stable and s.period == 1]
+    model = preset("fig5", omega=0.61)
+    solver = {"I": analytic.type1_steady_states, "II": analytic.type2_steady_states,
+              "III": analytic.type3_steady_states}[motion]
+    kwargs = {} if motion == "I" else {"periods": (1,)}
+    found = [s for s in solver(model, **kwargs) if s.valid and s.stable and s.period == 1]
+    return model, (found[0] if found else None)
+
+
+def _fig5_history(motion: str):
+    panel = "bcd"["I II III".split().index(motion)]
+
+    def draw(ctx: Context):
+        model, state = _fig5_state(motion)
         fig, ax = _figure()
-        panel = "bcd"["I II III".split().index(motion)]
         ax.set_title(f"Fig. 5({panel}): type {motion} motion at Ω = 0.61, the paper's method (line) and direct "
                      f"integration (dots)\n{title_model(model)}", fontsize=9)
-        if not found:
+        if state is None:
             ax.text(0.5, 0.5, f"the paper's method finds no stable type {motion} motion", ha="center",
                     transform=ax.transAxes)
-            return PanelResult(fig, _dataset(f"fig5{panel}", {}), [claim(
-                f"Type {motion} motion at Ω = 0.61: the present method and direct integration agree.",
-                "the method has a stable motion of this type", {}, False,
-                f"the paper's method finds no stable type {motion} motion at Ω = 0.61")])
-        state = found[0]
+            return fig, _dataset(f"fig5{panel}", {})
         T = model.period
         tr = ctx.history("fig5", 0.61, transient=400, periods=2, start=tuple(state.state0), samples=32)
         t = tr.t - tr.t[0]
         u_method = state.u(tr.t)
-        ax.plot(t / T, u_method, "-", color=TYPE_COLOURS[motion], lw=1.5, label="paper's method")
+        ax.plot(t / T, u_method, "-", color=TYPE_COLOURS[motion], lw=1.5, label=f"paper's method (type {motion})")
         ax.plot(t[::2] / T, tr.u[::2], ".", color="k", ms=3.5, label="direct integration")
         for b in (-1, 1):
-            ax.axhline(b, color="0.6", lw=0.8, ls="--")
+            ax.axhline(b, color="0.6", lw=0.8, ls=":", label="contact boundaries u = ±1" if b == 1 else None)
         ax.set_xlabel("t / T (after 400 periods)")
         ax.set_ylabel("u")
         ax.legend(fontsize=7)
-        gap = float(np.max(np.abs(u_method - tr.u)) / (np.max(tr.u) - np.min(tr.u)))
-        ended = str(_steady_type(tr))
         data = _dataset(f"fig5{panel}", _history_vars("direct", tr) | {
             "method_u": ("direct_t", u_method, {"long_name": "u(t) of the paper's method", "units": "1"})})
-        claims = [claim(f"Response histories of the type {motion} motion obtained at Ω = 0.61 by the present method "
-                        "(continuous line) and by direct integration (dots) agree.",
-                        "the direct integration started on the method's state stays a motion of that type, and the "
-                        "two histories differ by at most 5 % of the peak-to-peak u",
-                        {"largest_gap_over_range": gap, "direct_type": ended}, gap <= 0.05 and ended == motion,
-                        f"direct integration from the method's state ends on a type {ended} motion; largest "
-                        f"difference {_pct(gap)} of the peak-to-peak range")]
-        return PanelResult(fig, data, claims)
+        return fig, data
 
-    return make
+    def claims(ctx: Context):
+        text = (f"Response histories of the type {motion} motion obtained at Ω = 0.61 by the present method "
+                "(continuous line) and by direct integration (dots) agree.")
+        key = f"fig5{panel}-history"
+        _, state = _fig5_state(motion)
+        if state is None:
+            return [claim(text, "the method has a stable motion of this type", {}, False,
+                          f"the paper's method finds no stable type {motion} motion at Ω = 0.61", key=key,
+                          panels=(f"fig5{panel}",))]
+        tr = ctx.history("fig5", 0.61, transient=400, periods=2, start=tuple(state.state0), samples=32)
+        u_method = state.u(tr.t)
+        gap = float(np.max(np.abs(u_method - tr.u)) / (np.max(tr.u) - np.min(tr.u)))
+        ended = str(_steady_type(tr))
+        return [claim(text, "the direct integration started on the method's state stays a motion of that type, and "
+                      "the two histories differ by at most 5 % of the peak-to-peak u",
+                      {"largest_gap_over_range": gap, "direct_type": ended}, gap <= 0.05 and ended == motion,
+                      f"direct integration from the method's state ends on a type {ended} motion; largest "
+                      f"difference {_pct(gap)} of the peak-to-peak range", key=key, panels=(f"fig5{panel}",))]
+
+    return draw, claims
 
 
 def _steady_type(tr) -> str:
@@ -352,17 +381,17 @@ def _steady_type(tr) -> str:
 
 # Figs. 6-9, 12: response diagrams and the comparisons between them ---------------------------
 
-def _diagram_panel(name: str, caption: str, claims, dots: bool = False):
-    def make(ctx: Context) -> PanelResult:
+def _diagram_panel(name: str, caption: str, dots: bool = False):
+    def draw(ctx: Context):
         exact, approx = ctx.exact(name), ctx.approximate(name)
         d = ctx.dots(name) if dots else None
         fig = _response_figure(_title(name, caption), exact, approx, d)
         variables = _diagram_vars("exact", exact) | _diagram_vars(ctx.method(name), approx)
         if d is not None:
             variables |= _dots_vars("direct", d)
-        return PanelResult(fig, _dataset(name, variables), claims(ctx))
+        return fig, _dataset(name, variables)
 
-    return make
+    return draw
 
 
 def _stiffness_claims_weak(ctx):
@@ -375,7 +404,7 @@ def _stiffness_claims_weak(ctx):
                   "ε = 0.001 than at ε = 0.03", {"u_max_peak": {"0": p0, "0.001": pa, "0.03": pb},
                                                   "departure": {"0.001": da, "0.03": db}}, da < db,
                   f"peak u_max {p0:.4g} at ε = 0, {pa:.4g} at ε = 0.001 ({_pct(da)} off), {pb:.4g} at ε = 0.03 "
-                  f"({_pct(db)} off)")]
+                  f"({_pct(db)} off)", key="fig6a-weak-variation", panels=("fig6a",))]
 
 
 def _stiffness_claims_strong(ctx):
@@ -394,7 +423,7 @@ def _stiffness_claims_strong(ctx):
                   "type III over " + ", ".join(f"{_pct(iii[e])} at ε = {e:g}" for _, e in names)
                   + "; peak period-1 u_max " + ", ".join(f"{peaks[e]:.4g}" for _, e in names)
                   + "".join(f"; at ε = {e:g} stable period-2 motions, which the paper does not draw, reach u_max "
-                            f"{subharmonic[e]:.4g}" for e in beyond))]
+                            f"{subharmonic[e]:.4g}" for e in beyond), key="fig6b-strong-variation", panels=("fig6b",))]
 
 
 def _pwl_accurate_claims(ctx):
@@ -406,7 +435,8 @@ def _pwl_accurate_claims(ctx):
                   "the largest stable u_max of eq. 28 is within 5 % of that at ε = 0.001, at an Ω within 0.02",
                   {"eq28_peak": [wa, pa], "eps_0.001_peak": [wb, pb], "relative_difference": rel},
                   rel < 0.05 and abs(wa - wb) < 0.02,
-                  f"peak u_max {pa:.4g} at Ω = {wa:.4g} (eq. 28) against {pb:.4g} at {wb:.4g} (ε = 0.001)")]
+                  f"peak u_max {pa:.4g} at Ω = {wa:.4g} (eq. 28) against {pb:.4g} at {wb:.4g} (ε = 0.001)",
+                  key="fig7a-eq28-accurate", panels=("fig7a", "fig6a"))]
 
 
 def _forcing_claims(ctx):
@@ -425,13 +455,14 @@ def _forcing_claims(ctx):
                                                                  "type_II_III_share_at_0.4": impacts},
               type1["0.4"] < type1["0.075"] and low["0.4"] <= low["0.075"] and impacts > type1["0.4"],
               f"stable type I over {_pct(type1['0.075'])} → {_pct(type1['0.4'])} of the range "
-              f"({_pct(low['0.075'])} → {_pct(low['0.4'])} below Ω = 0.8); types II/III over {_pct(impacts)} at 0.4"),
+              f"({_pct(low['0.075'])} → {_pct(low['0.4'])} below Ω = 0.8); types II/III over {_pct(impacts)} at 0.4",
+              key="fig7b-type-I-withdraws", panels=("fig7a", "fig7b")),
         claim("At some frequency value, the type II periodic motions lose stability through a period-doubling "
               "bifurcation; n = 2 subharmonic motions appear in that frequency range.",
               "a period doubling on a type II point of a period-1 branch, and a period-2 branch",
               {"type_II_period_doublings": doublings, "period_2_branches": n2}, bool(doublings) and n2 > 0,
               f"period doublings of type II motions at Ω = {', '.join(map(str, doublings)) or 'none'}; "
-              f"{n2} period-2 branch(es)"),
+              f"{n2} period-2 branch(es)", key="fig7b-period-doubling", panels=("fig7b",)),
     ]
 
 
@@ -447,7 +478,8 @@ def _phase_claims(ctx):
                   "u_max changes by more than 10 %, or the share of the range of some stable motion type by more "
                   "than 0.1", {"u_max_peak": {"pi/4": pa, "pi/2": pb}, "stable_share": {"pi/4": ta, "pi/2": tb}},
                   rel > 0.1 or moved > 0.1, f"peak u_max {pa:.4g} (θ = π/4) against {pb:.4g} (π/2), "
-                  f"{_pct(rel)}; largest change of a type's share {moved:.3g}")]
+                  f"{_pct(rel)}; largest change of a type's share {moved:.3g}", key="fig8-phase",
+                  panels=("fig8a", "fig8b"))]
 
 
 def _damping_claims(ctx):
@@ -456,7 +488,8 @@ def _damping_claims(ctx):
     return [claim("The larger the value of the damping parameter, the smaller the solution amplitude.",
                   "the largest stable u_max at μ = 0.8 is smaller than at μ = 0.1",
                   {"u_max_peak": {"mu_0.8": pa, "mu_0.1": pb}}, pa < pb,
-                  f"peak u_max {pa:.4g} at μ = 0.8 against {pb:.4g} at μ = 0.1")]
+                  f"peak u_max {pa:.4g} at μ = 0.8 against {pb:.4g} at μ = 0.1", key="fig9-damping",
+                  panels=("fig9a", "fig9b"))]
 
 
 def _type4_claims(ctx):
@@ -470,7 +503,8 @@ def _type4_claims(ctx):
                              "share": share(d, ("IV",), stable=None)},
                             bool(iv) and neutral <= 1e-6,
                             f"{len(iv)} type IV points over {_pct(share(d, ('IV',), stable=None))} of the range; "
-                            f"largest | |multiplier| - 1 | = {neutral:.2g}"))
+                            f"largest | |multiplier| - 1 | = {neutral:.2g}",
+                            key=f"fig9a-type-IV-{'exact' if label == 'exact' else 'method'}", panels=("fig9a",)))
     return claims
 
 
@@ -489,7 +523,8 @@ def _higher_harmonics_claims(name: str):
             claim("The results obtained by direct integration demonstrate the existence of superharmonic resonances "
                   "in the low forcing frequency range.", "below Ω = 0.7 some dot's u_max exceeds every curve of the "
                   "paper's method at its Ω by more than 0.05", {"largest_excess": excess, "omega": at}, excess > 0.05,
-                  f"direct integration exceeds the method's curves by up to {excess:.3g} in u_max (at Ω = {at:.4g})"),
+                  f"direct integration exceeds the method's curves by up to {excess:.3g} in u_max (at Ω = {at:.4g})",
+                  key=f"{name}-superharmonics", panels=(name,)),
             _agreement_claim(name, ctx, "Even in this case, the results show good agreement in the range of the "
                              "resonance expressed by condition (3)."),
         ]
@@ -497,179 +532,51 @@ def _higher_harmonics_claims(name: str):
     return claims
 
 
-# Figs. 10, 11: the route to chaos --------------------------------------------------------------
-
-FIG10_OMEGA = {"fig10a": 0.226, "fig10b": 0.22195, "fig10c": 0.2215, "fig10d": 0.221314, "fig10e": 0.221314,
-               "fig10f": 0.2203}
-
-
-def _fig10(name: str, caption: str, claims):
-    def make(ctx: Context) -> PanelResult:
-        omega = FIG10_OMEGA[name]
-        s = ctx.settings
-        long = name in ("fig10d", "fig10e")
-        periods = s.history_periods if long else 64
-        tr = ctx.history("fig10", omega, periods=periods, samples=32 if long else 64)
-        fig, ax = _figure(width=9 if long else 7.5)
-        T = tr.model.period
-        shown = periods if long else 16
-        if name == "fig10e":  # the later half of the long run: a second stretch of the intermittent motion
-            keep = tr.t >= tr.t[-1] - 0.5 * periods * T
-        else:
-            keep = tr.t <= tr.t[0] + (0.5 * periods if long else shown) * T
-        if long:  # thousands of periods: the section points show regular stretches (n levels) among chaotic ones
-            ax.plot((tr.t[keep] - tr.t[0]) / T, tr.u[keep], lw=0.3, color="0.8")
-            k = (tr.poincare_t - tr.t[0]) / T
-            here = (k >= (tr.t[keep][0] - tr.t[0]) / T) & (k <= (tr.t[keep][-1] - tr.t[0]) / T)
-            ax.plot(k[here], tr.poincare[here, 0], ".", ms=2.5, color="k", label="u on the Poincaré section")
-            ax.legend(fontsize=7, loc="upper right")
-        else:
-            ax.plot((tr.t[keep] - tr.t[0]) / T, tr.u[keep], lw=1.0, color="k")
-        for b in (-1, 1):
-            ax.axhline(b, color="0.6", lw=0.8, ls="--")
-        ax.set_xlabel(f"t / T (after {s.history_transient} periods, Ω decreased gradually from 0.2262 and "
-                      f"(u, u') = {PRESETS['fig10'].start})")
-        ax.set_ylabel("u")
-        ax.set_title(f"Fig. 10({name[-1]}): {caption}, Ω = {omega:g}\n{title_model(tr.model)}", fontsize=9)
-        data = _dataset(name, _history_vars("direct", tr, periods=None if long else shown))
-        return PanelResult(fig, data, claims(ctx, tr))
-
-    return make
-
-
-def _period_claim(n: int, omega: float):
-    def claims(ctx, tr):
-        from ..steady import steady_state
-
-        st = steady_state(tr)
-        return [claim(f"The response at Ω = {omega:g} is an n = {n} periodic motion.", f"the settled window is "
-                      f"periodic with n = {n}", {"period": st.period or 0, "best_period": st.best_period,
-                                                  "deviation": st.deviation, "type": str(st.type.value) if st.type else ""},
-                      st.period == n, f"period {st.period or 'none (not periodic)'}, type "
-                      f"{st.type.value if st.type else '-'}, deviation {st.deviation:.1e}")]
-
-    return claims
-
-
-def _crisis_claims(ctx, tr):
-    from ..steady import steady_state
-
-    st = steady_state(tr)
-    lam = float(ctx.lyapunov("fig10", 0.221314).exponents[0])
-    return [claim("At about Ω = 0.221314 the n = 4 motion undergoes a boundary crisis and exhibits apparently chaotic "
-                  "response.", "the motion from the cascade's start is not periodic and λ1 > 0",
-                  {"period": st.period or 0, "lambda1": lam}, not st.period and lam > 0,
-                  f"following the cascade down to Ω = 0.221314: period {st.period or 'none (not periodic)'}, "
-                  f"λ1 = {lam:+.4f}")]
-
-
-def _section_numbers(ctx) -> tuple:
-    sec = ctx.section("fig10", 0.221314)
-    runs = [b - a for a, b, r in sec.intervals if r]
-    chaotic = [b - a for a, b, r in sec.intervals if not r]
-    values = {"regular_share": float(sec.regular.mean()), "regular_intervals": len(runs),
-              "irregular_intervals": len(chaotic), "longest_regular": max(runs, default=0),
-              "sections": int(sec.regular.size)}
-    said = (f"{_pct(values['regular_share'])} of {sec.regular.size} sections regular (n = 4 within 0.1), in "
-            f"{len(runs)} regular interval(s) (longest {values['longest_regular']}) and {len(chaotic)} irregular")
-    return values, said
-
-
-def _intermittency_claims(ctx, tr=None):
-    values, said = _section_numbers(ctx)
-    return [claim("The response switches temporarily between intervals of regular motion, resembling the n = 4 "
-                  "motion, and chaotic response (intermittent chaos) at Ω = 0.221314.",
-                  "the Poincaré section switches back and forth: at least two regular and two irregular intervals",
-                  values, values["regular_intervals"] >= 2 and values["irregular_intervals"] >= 2, said)]
-
-
-def _section_claims(ctx):
-    values, said = _section_numbers(ctx)
-    return _intermittency_claims(ctx) + [claim(
-        "The intervals of the chaotic motion are small at the beginning (just below the n = 4 window, Ω = 0.221314) "
-        "relative to the intervals of the regular response.", "there are irregular intervals, and more than half of "
-        "the sections lie in regular ones", values, values["irregular_intervals"] > 0 and values["regular_share"] > 0.5,
-        said)]
-
-
-def _chaos_claims(ctx, tr):
-    lam = ctx.lyapunov("fig10", 0.2203)
-    lifetimes = ctx.lifetimes("fig10", 0.2203, 0.2205)
-    s = ctx.settings
-    settled = [x for x in lifetimes if x is not None]
-    return [
-        claim("At about Ω = 0.2203 the motion becomes completely chaotic (over an integration window).",
-              "λ1 > 0 over the window", {"lambda1": float(lam.exponents[0]), "error": float(lam.error[0]),
-                                         "periods": s.lyapunov_periods}, lam.exponents[0] > 0,
-              f"λ1 = {lam.exponents[0]:+.4f} ± {lam.error[0]:.1g} over {s.lyapunov_periods} periods"),
-        claim("At Ω = 0.2203 the motion is completely chaotic: a chaotic attractor, not a transient.",
-              f"from every one of {len(lifetimes)} states on the chaotic attractor of Ω = 0.2205 the motion at 0.2203 "
-              f"stays chaotic for {s.lifetime_periods} periods", {"lifetimes": lifetimes,
-                                                                   "max_periods": s.lifetime_periods},
-              not settled, f"{len(settled)} of {len(lifetimes)} starts settle on a periodic motion, after "
-              f"{', '.join(map(str, settled)) or '-'} periods: a chaotic transient"),
-    ]
-
-
-def _fig11(ctx: Context) -> PanelResult:
-    sec = ctx.section("fig10", 0.221314)
-    fig, (ax1, ax2) = _figure(2, width=5.2)
-    for ax, regular, label in ((ax1, True, "regular"), (ax2, False, "irregular")):
-        P = sec.points(regular)
-        ax.plot(P[:, 0], P[:, 1], ".", ms=2.5, color="C0" if regular else "C3")
-        ax.set_xlabel("u")
-        ax.set_ylabel("u'")
-        ax.set_title(f"{label} intervals ({len(P)} section points)", fontsize=9)
-    fig.suptitle(f"Fig. 11: Poincaré sections (u, u') at Ω = 0.221314 during intervals of regular and irregular "
-                 f"response\n{title_model(sec.trajectory.model)}", fontsize=9)
-    P = sec.trajectory.poincare
-    data = _dataset("fig11", {
-        "section_u": ("section", P[:, 0], {"long_name": "u on the section Ωt ≡ 0", "units": "1"}),
-        "section_v": ("section", P[:, 1], {"long_name": "u' on the section", "units": "1"}),
-        "regular": ("section", sec.regular.astype(np.int8), {"long_name": "1 in a regular interval", "units": "1"}),
-    })
-    return PanelResult(fig, data, _section_claims(ctx))
-
-
 # The registry -----------------------------------------------------------------------------------
 
+_FIG5 = {m: _fig5_history(m) for m in ("I", "II", "III")}
+
 PANELS: dict[str, Panel] = {p.name: p for p in (
-    Panel("fig4a", "Fig. 4(a): constant forcing f0 = 0.75", _fig4("fig4a", "0.75")),
-    Panel("fig4b", "Fig. 4(b): constant forcing f0 = 0.6 and 0.3", _fig4b),
-    Panel("fig4c", "Fig. 4(c): constant forcing f0 = 0.075", _fig4("fig4c", "0.075")),
-    Panel("fig4d", "Fig. 4(d): constant forcing f0 = 0.03", _fig4("fig4d", "0.03")),
-    Panel("fig5a", "Fig. 5(a): the paper's method against direct integration, f0 = 0.3", _fig5a),
-    Panel("fig5b", "Fig. 5(b): type I motion at Ω = 0.61", _fig5_history("I")),
-    Panel("fig5c", "Fig. 5(c): type II motion at Ω = 0.61", _fig5_history("II")),
-    Panel("fig5d", "Fig. 5(d): type III motion at Ω = 0.61", _fig5_history("III")),
+    Panel("fig4a", "Fig. 4(a): constant forcing f0 = 0.75", _fig4("fig4a", "0.75"), _fig4a_claims),
+    Panel("fig4b", "Fig. 4(b): constant forcing f0 = 0.6 and 0.3", _fig4b, _fig4b_claims),
+    Panel("fig4c", "Fig. 4(c): constant forcing f0 = 0.075", _fig4("fig4c", "0.075"), _fig4c_claims),
+    Panel("fig4d", "Fig. 4(d): constant forcing f0 = 0.03", _fig4("fig4d", "0.03"), _fig4d_claims),
+    Panel("fig5a", "Fig. 5(a): the paper's method against direct integration, f0 = 0.3", _fig5a, _fig5a_claims),
+    Panel("fig5b", "Fig. 5(b): type I motion at Ω = 0.61", *_FIG5["I"]),
+    Panel("fig5c", "Fig. 5(c): type II motion at Ω = 0.61", *_FIG5["II"]),
+    Panel("fig5d", "Fig. 5(d): type III motion at Ω = 0.61", *_FIG5["III"]),
     Panel("fig6a", "Fig. 6(a): stiffness variation ε = 0.001",
-          _diagram_panel("fig6a", "effect of the stiffness variation, ε = 0.001", _stiffness_claims_weak)),
+          _diagram_panel("fig6a", "effect of the stiffness variation, ε = 0.001"), _stiffness_claims_weak),
     Panel("fig6b", "Fig. 6(b): stiffness variation ε = 0.2",
-          _diagram_panel("fig6b", "effect of the stiffness variation, ε = 0.2", _stiffness_claims_strong)),
+          _diagram_panel("fig6b", "effect of the stiffness variation, ε = 0.2"), _stiffness_claims_strong),
     Panel("fig7a", "Fig. 7(a): eq. 28, f̂1 = 0.075",
-          _diagram_panel("fig7a", "piecewise-linear model eq. 28, f̂1 = 0.075", _pwl_accurate_claims)),
+          _diagram_panel("fig7a", "piecewise-linear model eq. 28, f̂1 = 0.075"), _pwl_accurate_claims),
     Panel("fig7b", "Fig. 7(b): eq. 28, f̂1 = 0.4",
-          _diagram_panel("fig7b", "piecewise-linear model eq. 28, f̂1 = 0.4", _forcing_claims)),
+          _diagram_panel("fig7b", "piecewise-linear model eq. 28, f̂1 = 0.4"), _forcing_claims),
     Panel("fig8a", "Fig. 8(a): forcing phase θ = π/4",
-          _diagram_panel("fig8a", "effect of the forcing phase, θ = π/4", _phase_claims)),
+          _diagram_panel("fig8a", "effect of the forcing phase, θ = π/4"), _phase_claims),
     Panel("fig8b", "Fig. 8(b): forcing phase θ = π/2",
-          _diagram_panel("fig8b", "effect of the forcing phase, θ = π/2", _phase_claims)),
-    Panel("fig9a", "Fig. 9(a): damping μ = 0.8", _diagram_panel("fig9a", "effect of damping, μ = 0.8", _type4_claims)),
-    Panel("fig9b", "Fig. 9(b): damping μ = 0.1", _diagram_panel("fig9b", "effect of damping, μ = 0.1", _damping_claims)),
-    Panel("fig10a", "Fig. 10(a): n = 1 at Ω = 0.226", _fig10("fig10a", "n = 1", _period_claim(1, 0.226))),
-    Panel("fig10b", "Fig. 10(b): n = 2 at Ω = 0.22195", _fig10("fig10b", "n = 2", _period_claim(2, 0.22195))),
-    Panel("fig10c", "Fig. 10(c): n = 4 at Ω = 0.2215", _fig10("fig10c", "n = 4", _period_claim(4, 0.2215))),
-    Panel("fig10d", "Fig. 10(d): Ω = 0.221314, boundary crisis", _fig10("fig10d", "boundary crisis", _crisis_claims)),
-    Panel("fig10e", "Fig. 10(e): Ω = 0.221314, intermittency",
-          _fig10("fig10e", "intermittent chaos", _intermittency_claims)),
-    Panel("fig10f", "Fig. 10(f): Ω = 0.2203, chaos", _fig10("fig10f", "chaotic response", _chaos_claims)),
-    Panel("fig11", "Fig. 11: Poincaré sections at Ω = 0.221314", _fig11),
+          _diagram_panel("fig8b", "effect of the forcing phase, θ = π/2"), _phase_claims),
+    Panel("fig9a", "Fig. 9(a): damping μ = 0.8", _diagram_panel("fig9a", "effect of damping, μ = 0.8"),
+          _type4_claims),
+    Panel("fig9b", "Fig. 9(b): damping μ = 0.1", _diagram_panel("fig9b", "effect of damping, μ = 0.1"),
+          _damping_claims),
+    Panel("fig10a", "Fig. 10(a): n = 1 at Ω = 0.226", partial(draw_fig10, "fig10a"), FIG10_CLAIMS["fig10a"]),
+    Panel("fig10b", "Fig. 10(b): n = 2 at Ω = 0.22195", partial(draw_fig10, "fig10b"), FIG10_CLAIMS["fig10b"]),
+    Panel("fig10c", "Fig. 10(c): n = 4 at Ω = 0.2215", partial(draw_fig10, "fig10c"), FIG10_CLAIMS["fig10c"]),
+    Panel("fig10d", "Fig. 10(d): boundary crisis, at Ω = 0.221314 and just below the model's crisis",
+          partial(draw_fig10, "fig10d"), FIG10_CLAIMS["fig10d"]),
+    Panel("fig10e", "Fig. 10(e): intermittency, at Ω = 0.221314 and just below the model's crisis",
+          partial(draw_fig10, "fig10e"), FIG10_CLAIMS["fig10e"]),
+    Panel("fig10f", "Fig. 10(f): Ω = 0.2203, chaos", partial(draw_fig10, "fig10f"), FIG10_CLAIMS["fig10f"]),
+    Panel("fig11", "Fig. 11: Poincaré sections at Ω = 0.221314 and just below the model's crisis", draw_fig11,
+          fig11_claims),
     Panel("fig12a", "Fig. 12(a): higher stiffness harmonics",
           _diagram_panel("fig12a", "higher stiffness harmonics, the paper's method against direct integration of "
-                         "eq. 2", _higher_harmonics_claims("fig12a"), dots=True)),
+                         "eq. 2", dots=True), _higher_harmonics_claims("fig12a")),
     Panel("fig12b", "Fig. 12(b): higher stiffness and forcing harmonics",
           _diagram_panel("fig12b", "higher stiffness and forcing harmonics, the paper's method against direct "
-                         "integration of eq. 2", _higher_harmonics_claims("fig12b"), dots=True)),
+                         "integration of eq. 2", dots=True), _higher_harmonics_claims("fig12b")),
 )}
 
 GROUPS = {group: [n for n in PANELS if n.rstrip("abcdef") == group] for group in

@@ -21,10 +21,11 @@ from pathlib import Path
 
 from .. import __version__
 from ..stopping import Interrupted, check
+from .claims import VERDICTS
 from .compute import FULL, QUICK, Context
 from .panels import GROUPS, PANELS
 
-__all__ = ["Report", "run", "select", "MARKER"]
+__all__ = ["Report", "run", "select", "verdicts", "count", "unique_claims", "MARKER"]
 
 MARKER = ".gearpair-reproduce"
 """The file that marks a folder as written by `run` (and so replaceable with ``overwrite``)."""
@@ -77,19 +78,45 @@ class Report:
     seconds: float = 0.0
 
     def document(self) -> dict:
-        return {"figures": self.figures, "version": __version__, "settings": self.settings,
-                "complete": self.complete, "seconds": round(self.seconds, 1)}
+        claims = unique_claims(self.figures)
+        return {"figures": self.figures, "claims": claims, "verdicts": count(claims), "version": __version__,
+                "settings": self.settings, "complete": self.complete, "seconds": round(self.seconds, 1)}
 
     @property
     def failed(self) -> list[str]:
         return [f["name"] for f in self.figures if f["status"] != "done"]
 
     def verdicts(self) -> dict:
-        counts = {"supported": 0, "contradicted": 0}
-        for f in self.figures:
-            for c in f.get("claims", ()):
-                counts[c["verdict"]] += 1
-        return counts
+        """How many distinct claims got each verdict (a claim several panels show counts once)."""
+        return count(unique_claims(self.figures))
+
+
+def unique_claims(figures) -> list[dict]:
+    """Each claim once (by its key), in the order of first appearance."""
+    seen = {}
+    for f in figures:
+        for c in f.get("claims", ()):
+            seen.setdefault(c["key"], c)
+    return list(seen.values())
+
+
+def count(claims) -> dict:
+    """{verdict: number of claims}, every verdict listed."""
+    out = dict.fromkeys(VERDICTS, 0)
+    for c in claims:
+        out[c["verdict"]] += 1
+    return out
+
+
+def verdicts(names=("all",), *, quick: bool = False, settings=None) -> dict:
+    """The verdict of every distinct claim of the panels ``names``, computed without drawing
+    (what a run would write into checks.json): {key: claim as a dict}."""
+    ctx = Context(settings or (QUICK if quick else FULL))
+    out = {}
+    for name in select(names):
+        for c in PANELS[name].claims(ctx):
+            out.setdefault(c.key, c.as_dict())
+    return out
 
 
 def run(names, out, *, quick: bool = False, overwrite: bool = False, log=None) -> Report:
@@ -162,6 +189,16 @@ def _panel(ctx: Context, name: str, folder: Path) -> dict:
             "vector_image": f"{name}.svg", "data": f"{name}.nc", "claims": [c.as_dict() for c in result.claims]}
 
 
+GLOSSARY = """<div class='glossary'><b>Reading the panels.</b> u is the relative displacement of the gears in
+units of half the backlash, so the teeth are in contact for |u| &gt; 1 (u &gt; 1 the drive side, u &lt; −1 the
+back side). <b>u_max</b> is the largest u over a period of the steady motion (what the response diagrams draw
+against the forcing frequency Ω). Motion types, one colour each in every panel: <b>type I</b> (blue) no impact,
+u &gt; 1 throughout; <b>type II</b> (orange) impacts on one side: the teeth separate and meet on the drive side
+only; <b>type III</b> (red) double-sided impacts, both sides touched; <b>type IV</b> (green) no contact, free
+flight within the backlash (f0 = 0 only). Solid lines are stable motions, dashed unstable; thick lines period 1,
+thin period 2. The parameters are printed as the paper writes them (ε, ζ = εμ, f0, f1 with f̂1 = εf1, θ).</div>"""
+
+
 def _commit(staging: Path, out: Path) -> None:
     """Put the finished folder in place; an earlier reproduction there goes only after."""
     old = None
@@ -173,13 +210,23 @@ def _commit(staging: Path, out: Path) -> None:
         shutil.rmtree(old, ignore_errors=True)
 
 
+def _shift_text(c: dict) -> str:
+    s = c.get("shift")
+    if not s or s.get("model") is None:
+        return ""
+    return (f"<div class='shift'>the paper's {html.escape(s['parameter'])} = {s['paper']:.7g}; the model's = "
+            f"{s['model']:.7g} ({100 * s['relative_shift']:+.3f} %): {html.escape(s['how'])}</div>")
+
+
 def _page(report: Report) -> str:
     counts = report.verdicts()
     rows = []
     for f in report.figures:
         claims = "".join(
-            f"<tr class='{c['verdict']}'><td class='v'>{c['verdict']}</td><td>{html.escape(c['claim'])}"
-            f"<div class='rule'>rule: {html.escape(c['rule'])}</div></td><td>{html.escape(c['measured'])}</td></tr>"
+            f"<tr class='{c['verdict'].replace(' ', '-')}'><td class='v'>{c['verdict']}</td><td>"
+            f"{html.escape(c['claim'])}<div class='rule'>rule: {html.escape(c['rule'])}</div>"
+            + (f"<div class='rule'>shown by {', '.join(c['panels'])}</div>" if len(c.get('panels', ())) > 1 else "")
+            + f"</td><td>{html.escape(c['measured'])}{_shift_text(c)}</td></tr>"
             for c in f["claims"])
         if f["status"] == "done":
             body = (f"<img src='{f['image']}' alt='{html.escape(f['title'])}'>"
@@ -203,15 +250,23 @@ td, th {{ border: 1px solid #ddd; padding: 0.35em 0.5em; vertical-align: top; te
 td.v {{ font-weight: bold; white-space: nowrap; }}
 tr.supported td.v {{ color: #176117; background: #e8f5e8; }}
 tr.contradicted td.v {{ color: #9b1c1c; background: #fbeaea; }}
+tr.supported-at-a-shifted-value td.v {{ color: #7a5200; background: #fdf3dc; }}
+tr.undecided td.v {{ color: #444; background: #eee; }}
+.shift {{ color: #7a5200; font-size: 0.85em; margin-top: 0.2em; }}
 .rule {{ color: #666; font-size: 0.85em; margin-top: 0.2em; }}
 .failed {{ color: #9b1c1c; font-weight: bold; }}
 .files {{ font-size: 0.85em; color: #555; }}
+.glossary {{ font-size: 0.9em; background: #f7f7f7; padding: 0.5em 0.8em; border: 1px solid #e4e4e4; }}
 </style></head><body>
 <h1>Theodossiades &amp; Natsiavas (2000), reproduced by gearpair {html.escape(__version__)}</h1>
 <p>{len(report.figures)} panels ({mode} resolution) in {report.seconds:.0f} s;
-{counts['supported']} claims supported, {counts['contradicted']} contradicted by the numbers
+{sum(counts.values())} distinct claims: {', '.join(f'{n} {v}' for v, n in counts.items())}
 {'' if report.complete else '; <b>incomplete</b>: ' + html.escape(', '.join(report.failed))}.
-Each verdict is computed by the rule shown under the claim; the values are in checks.json.</p>
+Each verdict is computed by the rule shown under the claim; the values are in checks.json. A claim shown by
+several panels is listed under each and counted once. <i>Supported at a shifted value</i>: the rule fails at
+the paper's value of the parameter and holds at the model's, found by the same measure (both values and the
+relative shift are given); <i>undecided</i>: a measurement's error bar straddles the rule's threshold.</p>
+{GLOSSARY}
 <nav>{' · '.join(f"<a href='#{f['name']}'>{f['name']}</a>" for f in report.figures)}</nav>
 {''.join(rows)}
 <script>
