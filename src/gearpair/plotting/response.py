@@ -9,7 +9,7 @@ import numpy as np
 
 from .common import LABELS, subplots
 
-__all__ = ["plot_response", "draw_response", "legend_handles", "title_model", "TYPE_COLOURS"]
+__all__ = ["plot_response", "draw_response", "legend_handles", "title_model", "angle", "TYPE_COLOURS"]
 
 
 TYPE_COLOURS = {"I": "C0", "II": "C1", "III": "C3", "IV": "C2", "None": "0.5"}  # by str(motion type)
@@ -57,21 +57,41 @@ def check_quantity(quantity: str) -> str:
 
 
 def draw_response(ax, diagram, quantity: str = "amplitude", *, colour: str | None = None, width: float = 1.6,
-                  specials: bool = True, dots: bool = True, alpha: float = 1.0):
+                  specials: bool = True, dots: bool = True, alpha: float = 1.0, underlay: bool = False,
+                  family: bool = True):
     """Draw ``diagram`` into ``ax``: solid stable, dashed unstable; coloured by motion type, or
-    all in ``colour``; special points marked; the direct-integration overlay as dots."""
+    all in ``colour``; special points marked; the direct-integration overlay as dots.
+
+    ``underlay``: draw it as a wide pale band beneath other curves (the paper's method under the
+    exact branches, whose colours and dashes then stay visible). ``family``: type IV motions
+    (free flight, f0 = 0) are a neutral one-parameter family whose mean position is free, so
+    their u_max is not one value: drawn as the centred member (u_max = its amplitude) and the
+    family's range of u_max, [2A - 1, 1] for amplitude A, shaded."""
     check_quantity(quantity)
     for branch in diagram.branches:
         x, y = branch.values, getattr(branch, quantity)
         kinds = [str(t) for t in branch.types]
-        lw = width if branch.period == 1 else 0.65 * width
+        if family and quantity != "amplitude":
+            iv = np.array([k == "IV" for k in kinds])
+            if iv.any():
+                y = np.where(iv, branch.amplitude if quantity == "u_max" else -branch.amplitude, y)
+        lw = width if branch.period == 1 else 0.45 * width
         # One line piece per run of equal (type, stability).
         start = 0
         for k in range(1, len(branch) + 1):
             if k == len(branch) or kinds[k] != kinds[start] or branch.stable[k] != branch.stable[start]:
                 piece = slice(start, min(k + 1, len(branch)))
-                ax.plot(x[piece], y[piece], color=colour or TYPE_COLOURS.get(kinds[start], "0.5"), lw=lw,
-                        ls="-" if branch.stable[start] else "--", alpha=alpha)
+                c = colour or TYPE_COLOURS.get(kinds[start], "0.5")
+                ls = "-" if branch.stable[start] else "--"
+                if underlay:
+                    ax.plot(x[piece], y[piece], color=colour or "0.55", lw=(5.0 if branch.period == 1 else 3.0),
+                            ls=ls, alpha=0.35, zorder=1, solid_capstyle="butt")
+                else:
+                    ax.plot(x[piece], y[piece], color=c, lw=lw, ls=ls, alpha=alpha, zorder=2)
+                if family and kinds[start] == "IV" and quantity != "amplitude" and not underlay:
+                    A = branch.amplitude[piece]
+                    lo, hi = (2 * A - 1, np.ones_like(A)) if quantity == "u_max" else (-np.ones_like(A), 1 - 2 * A)
+                    ax.fill_between(x[piece], lo, hi, color=c, alpha=0.12, lw=0, zorder=0)
                 start = k
         if specials:
             for sp in branch.special_points:
@@ -89,15 +109,28 @@ def draw_response(ax, diagram, quantity: str = "amplitude", *, colour: str | Non
 QUANTITY_LABELS = {"amplitude": "amplitude (u_max - u_min)/2", "u_max": "u_max", "u_min": "u_min"}
 
 
-def legend_handles(*, types: bool = True, specials: bool = True, overlay: bool = False):
-    """Legend entries for what `draw_response` draws."""
-    from matplotlib.lines import Line2D
+def legend_handles(*, types: bool = True, specials: bool = True, overlay: bool = False, diagrams=()):
+    """Legend entries for what `draw_response` draws.
 
-    handles = [Line2D([], [], color=c, label=f"type {t}") for t, c in TYPE_COLOURS.items() if t != "None"] if types else []
+    With ``diagrams``, only what they hold: the motion types present, the special points
+    present (folds, period doublings, grazings), thin lines for period 2 when a period-2 branch
+    is drawn, and the type IV family's band."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    present = {str(t) for d in diagrams for b in d.branches for t in b.types}
+    kinds = {sp.kind for d in diagrams for b in d.branches for sp in b.special_points}
+    periods = {b.period for d in diagrams for b in d.branches}
+    chosen = [t for t in TYPE_COLOURS if t != "None" and (not diagrams or t in present)]
+    handles = [Line2D([], [], color=TYPE_COLOURS[t], lw=2, label=f"type {t}") for t in chosen] if types else []
     handles += [Line2D([], [], color="k", ls="-", label="stable"), Line2D([], [], color="k", ls="--", label="unstable")]
+    if diagrams and any(p > 1 for p in periods):
+        handles.append(Line2D([], [], color="k", lw=0.7, label="thin: period 2 (n = 2)"))
+    if diagrams and "IV" in present:
+        handles.append(Patch(color=TYPE_COLOURS["IV"], alpha=0.2, label="type IV family: u_max range"))
     if specials:
         handles += [Line2D([], [], marker=m, color=c, ls="", mfc="none", label=k.replace("_", " "))
-                    for k, (m, c) in SPECIAL_MARKERS.items()]
+                    for k, (m, c) in SPECIAL_MARKERS.items() if not diagrams or k in kinds]
     if overlay:
         handles.append(Line2D([], [], marker=".", color="k", ls="", label="direct integration"))
     return handles
@@ -114,7 +147,11 @@ def title_model(model) -> str:
     one of them can be told apart (ε_n and f_n of Fig. 12, f̂1 of eq. 28 included)."""
     if model.paper:
         p = model.paper
-        text = f"ε = {p['eps']:g}, ζ = {model.zeta:.4g}, f0 = {p['f0']:g}, f1 = {p['f1']:g}, θ = {p['theta']:.3g}"
+        # The paper writes f1 where it is O(1) (eq. 3's scaling) and f̂1 = εf1 where it holds f̂1
+        # fixed while ε changes (Figs. 6, 7: f̂1 = 0.075, so f1 = 75 at ε = 0.001).
+        f1_hat = f"f̂1 = {p['eps'] * p['f1']:.4g}"
+        forcing = f"f1 = {p['f1']:g} ({f1_hat})" if p["f1"] <= 10 else f1_hat
+        text = f"ε = {p['eps']:g}, ζ = {model.zeta:.4g}, f0 = {p['f0']:g}, {forcing}, θ = {angle(p['theta'])}"
         for key, symbol in (("eps_n", "ε_n"), ("f_n", "f_n")):
             if p.get(key) is not None and len(p[key]) > 1:
                 text += f", {symbol} = ({', '.join(f'{x:g}' for x in p[key])})"
@@ -130,5 +167,20 @@ def title_model(model) -> str:
             phase = math.atan2(-s, c)
             text += f", {'f̂' if symbol == 'f' else 'ε'}{n} = {amplitude:g}"
             if phase:
-                text += f" (θ{n} = {phase:.3g})"
+                text += f" (θ{n} = {angle(phase)})"
     return text
+
+
+def angle(theta: float) -> str:
+    """An angle as the paper writes it: a multiple of π/12 as a fraction of π (π/4), else a number."""
+    k = theta / math.pi * 12
+    if abs(k - round(k)) > 1e-9:
+        return f"{theta:.3g}"
+    num, den = int(round(k)), 12
+    if num == 0:
+        return "0"
+    g = math.gcd(num, den)
+    num, den = num // g, den // g
+    sign = "−" if num < 0 else ""
+    num = abs(num)
+    return f"{sign}{'' if num == 1 else num}π" + ("" if den == 1 else f"/{den}")

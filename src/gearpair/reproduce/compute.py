@@ -149,6 +149,7 @@ class Context:
         """Direct integration of the preset's equation swept up and down its Ω range, each value
         starting where the previous ended (the paper's dots): values, u_max, u_min, period, type."""
         from ..dynamics.bifurcation import bifurcation_diagram
+        from ..steady import motion_type
 
         s = self.settings
 
@@ -163,6 +164,9 @@ class Context:
                 "u_min": np.concatenate([p.u_min for p in parts]),
                 "period": np.concatenate([p.period for p in parts]),
                 "type": [str(t) if t is not None else "" for p in parts for t in p.types],
+                # The contact pattern of every dot, periodic or not (a chaotic motion with impacts
+                # on one side only is of type II by the same rule of u_min and u_max).
+                "contact": [str(motion_type(a, b).value) for p in parts for a, b in zip(p.u_min, p.u_max)],
                 "sweep": np.repeat([1, -1], s.dots),
             }
 

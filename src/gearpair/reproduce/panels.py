@@ -56,23 +56,52 @@ def _figure(ncols: int = 1, width: float = 7.5, height: float = 4.6):
     return fig, axes
 
 
-def _response_figure(title: str, exact, approx=None, dots=None, extra=()):
-    """Exact branches coloured by type; the approximate method's as thin black lines; dots."""
+def _draw_diagrams(ax, exact, approx=None, dots=None, xlim=None):
+    """Exact branches coloured by type (special points marked); the paper's method as a pale
+    band beneath them, so the exact colours and dashes stay visible and a gap between the two
+    shows as band without line; direct integration as dots coloured by the type of motion
+    reached, crosses where it is not periodic. Returns the legend handles."""
     from matplotlib.lines import Line2D
 
-    fig, ax = _figure()
-    draw_response(ax, exact, QUANTITY, dots=False)
-    handles = legend_handles(specials=False)
     if approx is not None:
-        draw_response(ax, approx, QUANTITY, colour="k", width=0.9, specials=False, dots=False, alpha=0.8)
-        handles.append(Line2D([], [], color="k", lw=0.9, label=f"paper's method ({approx.method})"))
+        draw_response(ax, approx, QUANTITY, specials=False, dots=False, underlay=True)
+    draw_response(ax, exact, QUANTITY, dots=False)
+    handles = legend_handles(diagrams=[exact] + ([approx] if approx is not None else []))
+    if approx is not None:
+        handles.append(Line2D([], [], color="0.55", lw=5, alpha=0.35, label=f"paper's method ({approx.method}), "
+                              "beneath"))
     if dots is not None:
-        ax.plot(dots["values"], dots["u_max"], ".", color="k", ms=3.5, alpha=0.7)
-        handles.append(Line2D([], [], marker=".", color="k", ls="", label="direct integration"))
-    for draw in extra:
-        draw(ax, handles)
-    ax.legend(handles=handles, fontsize=7, loc="upper right")
-    ax.set_title(title, fontsize=9)
+        kinds = np.array(dots["contact"])
+        periodic = np.asarray(dots["period"]) > 0
+        for t, c in TYPE_COLOURS.items():
+            for regular, marker, what in ((True, ".", "periodic"), (False, "x", "not periodic")):
+                ok = (kinds == (t if t != "None" else "")) & (periodic == regular)
+                if ok.any():
+                    ax.plot(dots["values"][ok], dots["u_max"][ok], marker, color=c, ms=4 if regular else 3.5,
+                            mew=0.9, zorder=3, ls="")
+        handles.append(Line2D([], [], marker=".", color="k", ls="", label="direct integration: periodic (colour: "
+                              "its type)"))
+        if (~periodic).any():
+            handles.append(Line2D([], [], marker="x", color="k", ls="", label="direct integration: not periodic "
+                                  "(colour: its contacts)"))
+    if xlim is not None:
+        ax.set_xlim(*xlim)
+    return handles
+
+
+def _response_figure(title: str, exact, approx=None, dots=None, zoom=None):
+    """One response diagram; with ``zoom`` (an Ω range), a second panel magnifying it."""
+    fig, axes = _figure(2 if zoom else 1, width=7.5 if not zoom else 6.2)
+    axes = np.atleast_1d(axes)
+    handles = _draw_diagrams(axes[0], exact, approx, dots)
+    axes[0].legend(handles=handles, fontsize=6.5, loc="upper right")
+    if zoom:
+        _draw_diagrams(axes[1], exact, approx, dots, xlim=zoom)
+        ok = [y for b in exact.branches for x, y in zip(b.values, b.u_max) if zoom[0] <= x <= zoom[1]]
+        if ok:
+            axes[1].set_ylim(min(ok) - 0.1 * np.ptp(ok) - 0.05, max(ok) + 0.1 * np.ptp(ok) + 0.05)
+        axes[1].set_title(f"Ω = {zoom[0]:g} to {zoom[1]:g} magnified", fontsize=8)
+    fig.suptitle(title, fontsize=9)
     return fig
 
 
@@ -138,11 +167,17 @@ def _pct(x: float) -> str:
 
 # Fig. 4: the constant forcing ---------------------------------------------------------------
 
-def _fig4(name: str, f0_text: str):
+def _fig4(name: str, f0_text: str, dots: bool = False):
     def draw(ctx: Context):
         exact, approx = ctx.exact(name), ctx.approximate(name)
-        fig = _response_figure(_title(name, f"effect of the constant forcing, f0 = {f0_text}"), exact, approx)
-        return fig, _dataset(name, _diagram_vars("exact", exact) | _diagram_vars("analytic", approx))
+        d = ctx.dots(name) if dots else None
+        fig = _response_figure(_title(name, f"effect of the constant forcing, f0 = {f0_text}"
+                                      + (": the exact periodic branches and what direct integration reaches"
+                                         if dots else "")), exact, approx, d)
+        variables = _diagram_vars("exact", exact) | _diagram_vars("analytic", approx)
+        if d is not None:
+            variables |= _dots_vars("direct", d)
+        return fig, _dataset(name, variables)
 
     return draw
 
@@ -172,20 +207,13 @@ def resonance_claim(diagram, near: float = 1.0):
 
 
 def _fig4b(ctx: Context):
-    from matplotlib.lines import Line2D
-
-    fig, ax = _figure()
-    handles = []
-    for name, colour, f0 in (("fig4b-0.6", "C0", 0.6), ("fig4b-0.3", "C3", 0.3)):
-        draw_response(ax, ctx.exact(name), QUANTITY, colour=colour, dots=False)
-        draw_response(ax, ctx.approximate(name), QUANTITY, colour="k", width=0.8, specials=False, dots=False,
-                      alpha=0.7)
-        handles.append(Line2D([], [], color=colour, label=f"f0 = {f0} (exact)"))
-    handles += [Line2D([], [], color="k", lw=0.8, label="paper's method"),
-                Line2D([], [], color="0.3", ls="-", label="stable"), Line2D([], [], color="0.3", ls="--",
-                                                                            label="unstable")]
-    ax.legend(handles=handles, fontsize=7, loc="upper right")
-    ax.set_title("Fig. 4(b): effect of the constant forcing, f0 = 0.6 and 0.3\n"
+    # One colour per motion type in every panel: the two values of f0 get a panel each.
+    fig, axes = _figure(2, width=6.2)
+    for ax, (name, f0) in zip(axes, (("fig4b-0.6", 0.6), ("fig4b-0.3", 0.3))):
+        handles = _draw_diagrams(ax, ctx.exact(name), ctx.approximate(name))
+        ax.set_title(f"f0 = {f0}", fontsize=9)
+        ax.legend(handles=handles, fontsize=6.5, loc="upper right")
+    fig.suptitle("Fig. 4(b): effect of the constant forcing, f0 = 0.6 and 0.3\n"
                  + title_model(preset("fig4b-0.3")).replace("f0 = 0.3", "f0 = 0.6, 0.3"), fontsize=9)
     variables = {}
     for name, tag in (("fig4b-0.6", "f0_0.6"), ("fig4b-0.3", "f0_0.3")):
@@ -381,11 +409,11 @@ def _steady_type(tr) -> str:
 
 # Figs. 6-9, 12: response diagrams and the comparisons between them ---------------------------
 
-def _diagram_panel(name: str, caption: str, dots: bool = False):
+def _diagram_panel(name: str, caption: str, dots: bool = False, zoom=None):
     def draw(ctx: Context):
         exact, approx = ctx.exact(name), ctx.approximate(name)
         d = ctx.dots(name) if dots else None
-        fig = _response_figure(_title(name, caption), exact, approx, d)
+        fig = _response_figure(_title(name, caption), exact, approx, d, zoom=zoom)
         variables = _diagram_vars("exact", exact) | _diagram_vars(ctx.method(name), approx)
         if d is not None:
             variables |= _dots_vars("direct", d)
@@ -408,22 +436,29 @@ def _stiffness_claims_weak(ctx):
 
 
 def _stiffness_claims_strong(ctx):
+    # Every stable motion counts, period 2 included: the paper draws n = 1 only, and at ε = 0.2
+    # stable n = 2 motions of types II and III reach far larger u_max than any n = 1 motion.
     names = (("fig6a", 0.001), ("fig4b-0.3", 0.03), ("fig6b", 0.2))
-    iii = {eps: share(ctx.exact(n), ("III",), stable=None) for n, eps in names}
-    peaks = {eps: peak(ctx.exact(n), period=1)[1] for n, eps in names}  # the n = 1 motions the paper draws
-    subharmonic = {eps: peak(ctx.exact(n), period=2)[1] for n, eps in names}
-    s_iii, s_peak = [iii[e] for _, e in names], [peaks[e] for _, e in names]
-    beyond = [e for e in subharmonic if subharmonic[e] > peaks[e]]
+    iii = {eps: share(ctx.exact(n), ("III",), stable=None, period=None) for n, eps in names}
+    iii_1 = {eps: share(ctx.exact(n), ("III",), stable=None) for n, eps in names}
+    peaks = {eps: peak(ctx.exact(n), period=None)[1] for n, eps in names}
+    peaks_1 = {eps: peak(ctx.exact(n), period=1)[1] for n, eps in names}
+    order = lambda d: [d[e] for _, e in names]  # noqa: E731
+    falls = lambda xs: all(x >= y - 1e-9 for x, y in zip(xs, xs[1:])) and xs[-1] < xs[0]  # noqa: E731
     return [claim("An increase in the value of ε causes a gradual elimination of type III motions and a reduction "
                   "in the maximum response amplitude.", "as ε grows (0.001, 0.03, 0.2) the share of the range with "
-                  "period-1 type III motions and the largest stable period-1 u_max both do not grow, and both fall "
-                  "from first to last", {"type_III_share": iii, "u_max_peak": peaks, "u_max_peak_period_2": subharmonic},
-                  all(x >= y - 1e-9 for x, y in zip(s_iii, s_iii[1:])) and s_iii[-1] < s_iii[0]
-                  and all(x >= y - 1e-9 for x, y in zip(s_peak, s_peak[1:])) and s_peak[-1] < s_peak[0],
-                  "type III over " + ", ".join(f"{_pct(iii[e])} at ε = {e:g}" for _, e in names)
-                  + "; peak period-1 u_max " + ", ".join(f"{peaks[e]:.4g}" for _, e in names)
-                  + "".join(f"; at ε = {e:g} stable period-2 motions, which the paper does not draw, reach u_max "
-                            f"{subharmonic[e]:.4g}" for e in beyond), key="fig6b-strong-variation", panels=("fig6b",))]
+                  "type III motions (of any period) and the largest u_max of all stable motions (of any period) both "
+                  "do not grow, and both fall from first to last",
+                  {"type_III_share": iii, "u_max_peak": peaks, "type_III_share_period_1": iii_1,
+                   "u_max_peak_period_1": peaks_1},
+                  falls(order(iii)) and falls(order(peaks)),
+                  "type III (any period) over " + ", ".join(f"{_pct(iii[e])} at ε = {e:g}" for _, e in names)
+                  + "; largest stable u_max " + ", ".join(f"{peaks[e]:.4g}" for _, e in names)
+                  + ". Counting the period-1 motions only, as the paper draws them: type III over "
+                  + ", ".join(_pct(iii_1[e]) for _, e in names) + ", peak u_max "
+                  + ", ".join(f"{peaks_1[e]:.4g}" for _, e in names)
+                  + (" (the paper's reading holds for them)" if falls(order(iii_1)) and falls(order(peaks_1)) else ""),
+                  key="fig6b-strong-variation", panels=("fig6b",))]
 
 
 def _pwl_accurate_claims(ctx):
@@ -540,7 +575,7 @@ PANELS: dict[str, Panel] = {p.name: p for p in (
     Panel("fig4a", "Fig. 4(a): constant forcing f0 = 0.75", _fig4("fig4a", "0.75"), _fig4a_claims),
     Panel("fig4b", "Fig. 4(b): constant forcing f0 = 0.6 and 0.3", _fig4b, _fig4b_claims),
     Panel("fig4c", "Fig. 4(c): constant forcing f0 = 0.075", _fig4("fig4c", "0.075"), _fig4c_claims),
-    Panel("fig4d", "Fig. 4(d): constant forcing f0 = 0.03", _fig4("fig4d", "0.03"), _fig4d_claims),
+    Panel("fig4d", "Fig. 4(d): constant forcing f0 = 0.03", _fig4("fig4d", "0.03", dots=True), _fig4d_claims),
     Panel("fig5a", "Fig. 5(a): the paper's method against direct integration, f0 = 0.3", _fig5a, _fig5a_claims),
     Panel("fig5b", "Fig. 5(b): type I motion at Ω = 0.61", *_FIG5["I"]),
     Panel("fig5c", "Fig. 5(c): type II motion at Ω = 0.61", *_FIG5["II"]),
@@ -552,7 +587,7 @@ PANELS: dict[str, Panel] = {p.name: p for p in (
     Panel("fig7a", "Fig. 7(a): eq. 28, f̂1 = 0.075",
           _diagram_panel("fig7a", "piecewise-linear model eq. 28, f̂1 = 0.075"), _pwl_accurate_claims),
     Panel("fig7b", "Fig. 7(b): eq. 28, f̂1 = 0.4",
-          _diagram_panel("fig7b", "piecewise-linear model eq. 28, f̂1 = 0.4"), _forcing_claims),
+          _diagram_panel("fig7b", "piecewise-linear model eq. 28, f̂1 = 0.4", zoom=(0.3, 0.56)), _forcing_claims),
     Panel("fig8a", "Fig. 8(a): forcing phase θ = π/4",
           _diagram_panel("fig8a", "effect of the forcing phase, θ = π/4"), _phase_claims),
     Panel("fig8b", "Fig. 8(b): forcing phase θ = π/2",
