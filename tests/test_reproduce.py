@@ -2,7 +2,10 @@
 
 A representative subset runs at --quick resolution in every suite (a response diagram with the
 paper's method overlaid, a Fig. 5 time history against direct integration, a Fig. 10 history,
-the Fig. 11 sections); the whole set is the slow test (GEARPAIR_SLOW=1, about 2-3 minutes).
+the Fig. 11 sections, which locate the model's crisis); the verdicts of Figs. 10 and 11 (where
+chaotic measurements could flip them) are computed at both resolutions without drawing. The whole
+set, and all verdicts at both resolutions, are the slow tests (GEARPAIR_SLOW=1, about 1 and 3
+minutes on two shared cores with warm numba caches).
 """
 
 from __future__ import annotations
@@ -17,9 +20,31 @@ import numpy as np
 import pytest
 
 from gearpair.reproduce import GROUPS, PANELS, QUICK, Context, run, select
+from gearpair.reproduce.claims import VERDICTS, Shift, above, claim
 from gearpair.reproduce.panels import resonance_claim
+from gearpair.reproduce.report import verdicts
 
 SUBSET = ["fig4a", "fig5b", "fig10a", "fig11"]
+# The verdict of every distinct claim, at both resolutions: what the exact computation says (where it
+# disagrees with the paper, that is kept). A change here is a change of finding, to be explained in
+# docs/reproduce.md.
+EXPECTED = {
+    "fig4a-type-I-only": "supported", "fig4a-resonance": "supported", "fig4-type-I-withdraws": "supported",
+    "fig4b-bending": "supported", "fig4b-coexistence": "supported", "fig4d-type-II": "contradicted",
+    "fig5a-agreement": "supported", "fig5a-types": "supported", "fig5b-history": "supported",
+    "fig5c-history": "supported", "fig5d-history": "supported", "fig6a-weak-variation": "supported",
+    "fig6b-strong-variation": "contradicted", "sect6-linear-models": "supported", "sect6-duffing-model": "supported",
+    "fig7a-eq28-accurate": "supported", "fig7b-type-I-withdraws": "supported", "fig7b-period-doubling": "supported",
+    "fig8-phase": "supported", "fig9-damping": "supported", "fig9a-type-IV-exact": "supported",
+    "fig9a-type-IV-method": "supported", "fig10a-period": "supported", "fig10b-period": "supported",
+    "fig10c-period": "supported", "fig10d-crisis": "supported at a shifted value",
+    "fig10e-intermittency": "supported at a shifted value", "fig11-small-chaotic-intervals": "contradicted",
+    "fig10-chaotic-intervals-grow": "supported at a shifted value", "fig10f-chaotic": "supported",
+    "fig10f-attractor": "supported at a shifted value", "fig10-second-crisis": "supported at a shifted value",
+    "fig12a-superharmonics": "supported", "fig12a-agreement": "supported", "fig12b-superharmonics": "supported",
+    "fig12b-agreement": "supported",
+}
+
 EVERY_PANEL = ["fig4a", "fig4b", "fig4c", "fig4d", "fig5a", "fig5b", "fig5c", "fig5d", "fig6a", "fig6b", "fig7a",
                "fig7b", "fig8a", "fig8b", "fig9a", "fig9b", "fig10a", "fig10b", "fig10c", "fig10d", "fig10e",
                "fig10f", "fig11", "fig12a", "fig12b"]
@@ -34,7 +59,7 @@ def subset(tmp_path_factory):
 
 def _check_folder(out, names):
     doc = json.loads((out / "checks.json").read_text())
-    assert set(doc) >= {"figures", "version", "settings"}
+    assert set(doc) >= {"figures", "claims", "verdicts", "version", "settings"}
     assert [f["name"] for f in doc["figures"]] == names
     for f in doc["figures"]:
         assert f["status"] == "done", f
@@ -42,8 +67,17 @@ def _check_folder(out, names):
         assert (out / f["image"]).stat().st_size > 5000 and (out / f"{f['name']}.svg").is_file()
         assert f["claims"], f"{f['name']} carries no claim"
         for c in f["claims"]:
-            assert set(c) >= {"claim", "verdict", "measured", "values"}
-            assert c["verdict"] in ("supported", "contradicted") and c["measured"]
+            assert set(c) >= {"key", "claim", "verdict", "measured", "values", "panels"}
+            assert c["verdict"] == EXPECTED[c["key"]], (c["key"], c["verdict"], c["measured"])
+            assert c["measured"] and f["name"] in c["panels"]
+            if c["verdict"] == "supported at a shifted value":
+                shift = c["shift"]
+                assert shift["model"] is not None and shift["paper"] is not None
+                assert shift["relative_shift"] == pytest.approx((shift["model"] - shift["paper"]) / shift["paper"])
+    # Each claim once, however many panels show it, and the counts are over those.
+    keys = [c["key"] for c in doc["claims"]]
+    assert len(keys) == len(set(keys)) == sum(doc["verdicts"].values())
+    assert set(doc["verdicts"]) == set(VERDICTS)
     return doc
 
 
@@ -80,6 +114,15 @@ def test_claim_verdicts_follow_the_numbers(subset):
     assert abs(resonance["values"]["omega_peak"] - 1) < 0.1 and resonance["verdict"] == "supported"
     # Fig. 10(a): n = 1 at 0.226 from the cascade's start state.
     assert by_name["fig10a"]["claims"][0]["values"]["period"] == 1
+    # Fig. 11 at the paper's Ω: the n = 4 motion, every section regular; just below the model's
+    # crisis (located 0.03-0.04 % below the paper's value, as the independent audit of issue 20
+    # found) the section switches back and forth, but chaos dominates.
+    intermittency, small = by_name["fig11"]["claims"]
+    assert intermittency["values"]["paper"]["irregular_intervals"] == 0
+    model = intermittency["values"]["model"]
+    assert model["regular_intervals"] >= 2 and model["irregular_intervals"] >= 2 and model["regular_share"] < 0.5
+    assert -4e-4 < intermittency["shift"]["relative_shift"] < -3e-4
+    assert small["verdict"] == "contradicted" and small["shift"]["model"] == model["omega"]
 
 
 def test_a_wrong_rule_yields_contradicted():
@@ -88,6 +131,34 @@ def test_a_wrong_rule_yields_contradicted():
     assert resonance_claim(diagram, near=1.0).verdict == "supported"
     wrong = resonance_claim(diagram, near=0.5)
     assert wrong.verdict == "contradicted" and wrong.values["omega_peak"] == resonance_claim(diagram).values["omega_peak"]
+
+
+def test_an_error_bar_that_straddles_the_threshold_leaves_the_claim_undecided():
+    # Fig. 10(f)'s λ1 over a window holding the end of the chaotic transient (issue 20): quick
+    # +0.0017 ± 0.0047 straddles zero, full -0.0021 ± 0.0009 is below it by two error bars.
+    assert above(0.0017, 0.0047) is None and above(-0.0021, 0.0009) is False and above(0.0351, 0.0005) is True
+    assert above(float("nan"), 0.1) is None
+    rule = "λ1 > 0 by two error bars"
+    assert claim("chaos", rule, {}, above(0.0017, 0.0047), "-").verdict == "undecided"
+    assert claim("chaos", rule, {}, above(-0.0021, 0.0009), "-").verdict == "contradicted"
+    # Failing at the paper's value and holding at the model's is a shift, with its size.
+    shift = Shift("Ω", 0.221314, 0.221233)
+    moved = claim("crisis", rule, {}, False, "-", shift=shift, holds_shifted=True)
+    assert moved.verdict == "supported at a shifted value"
+    assert moved.as_dict()["shift"]["relative_shift"] == pytest.approx(-3.66e-4, abs=1e-6)
+    assert claim("crisis", rule, {}, False, "-", shift=shift, holds_shifted=False).verdict == "contradicted"
+    assert claim("crisis", rule, {}, False, "-", shift=shift, holds_shifted=None).verdict == "undecided"
+    assert claim("crisis", rule, {}, True, "-", shift=shift, holds_shifted=False).verdict == "supported"
+
+
+def test_the_route_to_chaos_gets_the_same_verdicts_at_both_resolutions():
+    # The claims of Figs. 10 and 11 rest on chaotic orbits (intervals, lifetimes, λ1), where a
+    # window's length could change a verdict: computed without drawing (about 15 s per
+    # resolution), they agree with each other and with EXPECTED.
+    quick, full = (verdicts(["fig10", "fig11"], quick=q) for q in (True, False))
+    assert {k: c["verdict"] for k, c in quick.items()} == {k: c["verdict"] for k, c in full.items()} == {
+        k: v for k, v in EXPECTED.items() if k in quick}
+    assert len(quick) == 10
 
 
 def test_an_existing_folder_is_refused_unless_it_is_an_earlier_reproduction_and_overwrite(subset, tmp_path):
@@ -115,7 +186,7 @@ def test_cli_lists_refuses_and_runs(tmp_path):
     assert list(tmp_path.iterdir()) == []
     r = subprocess.run(cmd + ["fig10b", "--quick", "--out", str(tmp_path / "f")], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
-    assert "claims supported" in r.stdout and (tmp_path / "f" / "fig10b.png").is_file()
+    assert "distinct claims: 1 supported" in r.stdout and (tmp_path / "f" / "fig10b.png").is_file()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["f"]  # no staging folder left behind
 
 
@@ -166,8 +237,15 @@ def test_all_panels_at_quick_resolution(tmp_path):
     report = run(["all"], tmp_path / "all", quick=True)
     assert not report.failed
     doc = _check_folder(tmp_path / "all", EVERY_PANEL)
-    assert sum(len(f["claims"]) for f in doc["figures"]) >= 30
+    assert {c["key"]: c["verdict"] for c in doc["claims"]} == EXPECTED
     assert np.isfinite(doc["seconds"])
+
+
+@pytest.mark.skipif(os.environ.get("GEARPAIR_SLOW") != "1", reason="slow (about 3 min); set GEARPAIR_SLOW=1")
+def test_quick_and_full_resolution_give_the_same_verdict_for_every_claim():
+    # Without drawing: the claims alone, at the two resolutions (about 50 s quick, 2 min full).
+    quick, full = (verdicts(["all"], quick=q) for q in (True, False))
+    assert {k: c["verdict"] for k, c in quick.items()} == {k: c["verdict"] for k, c in full.items()} == EXPECTED
 
 
 def test_a_stop_keeps_the_finished_panels_and_says_where(tmp_path, monkeypatch):

@@ -111,6 +111,22 @@ class Context:
 
         return self._cached(("approximate", name), compute)
 
+    def simple(self, name: str, method: str, alpha: float | None = None):
+        """The response diagram of one of sect. 5's simpler models (``linear``: no backlash;
+        ``duffing``: eq. 26 with its cubic coefficient ``alpha``) over the preset's range."""
+        from ..periodic.analytic import AnalyticWarning, response
+
+        s = self.settings
+
+        def compute():
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", AnalyticWarning)
+                return response(preset(name), method, *omega_range(name), seeds=s.seeds, max_period=1,
+                                max_branches=s.max_branches, max_points=s.max_points, accuracy=s.accuracy,
+                                **({} if alpha is None else {"alpha": alpha}))
+
+        return self._cached(("simple", name, method, alpha), compute)
+
     def start(self, name: str, omega: float) -> tuple[float, float]:
         """Where a direct integration at Ω starts: for Fig. 10, the state the paper's procedure
         reaches there (see `cascade`); otherwise the preset's start state, or rest."""

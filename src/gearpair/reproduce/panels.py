@@ -458,7 +458,60 @@ def _stiffness_claims_strong(ctx):
                   + ", ".join(_pct(iii_1[e]) for _, e in names) + ", peak u_max "
                   + ", ".join(f"{peaks_1[e]:.4g}" for _, e in names)
                   + (" (the paper's reading holds for them)" if falls(order(iii_1)) and falls(order(peaks_1)) else ""),
-                  key="fig6b-strong-variation", panels=("fig6b",))]
+                  key="fig6b-strong-variation", panels=("fig6b",)), *_simple_models_claims(ctx)]
+
+
+SIMPLE_CASES = ("fig4a", "fig4b-0.6", "fig4b-0.3", "fig4c", "fig4d", "fig6a", "fig6b")
+"""The diagrams of Figs. 4 and 6, on which sect. 6 judges the simpler models of sect. 5."""
+
+DUFFING_ALPHAS = (-1.0, 1.0)
+"""Eq. 26's cubic coefficient α is not given by the paper: α = O(1) as its ε-scaling assumes, of
+either sign (softening and hardening); a case counts as failed when both fail."""
+
+
+def _misses(ctx, name: str, model) -> dict:
+    """Whether a model without backlash misses the exact diagram's essential behaviour: its
+    largest stable amplitude (u_max - u_min)/2 is more than 20 % off, or it disagrees on whether
+    two stable motions coexist anywhere, or the exact has stable impact motions (types II, III:
+    contact lost, which a model without backlash cannot do) over more than 10 % of the range."""
+    exact = ctx.exact(name)
+    amp = lambda d: max((float(b.amplitude[b.stable].max()) for b in d.branches if b.period == 1  # noqa: E731
+                         and b.stable.any()), default=float("nan"))
+    a_exact, a_model = amp(exact), amp(model)
+    gap = abs(a_model - a_exact) / a_exact
+    both_coexist = (coexisting(exact)[0] >= 2, coexisting(model)[0] >= 2)
+    impacts = share(exact, ("II", "III"))
+    return {"amplitude_exact": a_exact, "amplitude_model": a_model, "relative_gap": gap,
+            "coexistence_exact_model": both_coexist, "exact_impact_share": impacts,
+            "fails": bool(not gap <= 0.2 or both_coexist[0] != both_coexist[1] or impacts > 0.1)}
+
+
+def _simple_models_claims(ctx):
+    panels = ("fig4a", "fig4b", "fig4c", "fig4d", "fig6a", "fig6b")
+    linear = {n: _misses(ctx, n, ctx.simple(n, "linear")) for n in SIMPLE_CASES}
+    duffing = {n: {a: _misses(ctx, n, ctx.simple(n, "duffing", a)) for a in DUFFING_ALPHAS} for n in SIMPLE_CASES}
+    lin_fail = [n for n, v in linear.items() if v["fails"]]
+    duf_fail = [n for n, v in duffing.items() if all(x["fails"] for x in v.values())]
+    half = len(SIMPLE_CASES) / 2
+    gaps = lambda rows: ", ".join(f"{n} {_pct(v['relative_gap'])}" for n, v in rows)  # noqa: E731
+    return [
+        claim("The commonly employed linear gear-pair models (sect. 5.1) will fail to capture the essential dynamic "
+              "behavior of the gear-pair system in most of the cases (Figs. 4 and 6).", "in more than half of the "
+              f"{len(SIMPLE_CASES)} diagrams of Figs. 4 and 6 the linear model (w = 1 + 2ε cos Ωt, no backlash) "
+              "misses the exact behaviour: its largest stable amplitude is more than 20 % off, or it disagrees on "
+              "coexisting stable motions, or the exact has stable impact motions over more than 10 % of the range",
+              {"cases": linear, "failed": lin_fail}, len(lin_fail) > half,
+              f"fails in {len(lin_fail)} of {len(SIMPLE_CASES)} ({', '.join(lin_fail) or 'none'}); amplitude gap "
+              + gaps(linear.items()), key="sect6-linear-models", panels=panels),
+        claim("The non-linear model with equation of motion (26) will also provide poor results in most instances, "
+              "because the solutions of system (27) yield response like the classical Duffing oscillator.",
+              f"in more than half of the diagrams the Duffing model (eq. 26, α = {DUFFING_ALPHAS[0]:g} and "
+              f"{DUFFING_ALPHAS[1]:g}, each) misses the exact behaviour by the same test as the linear model",
+              {"cases": duffing, "failed": duf_fail}, len(duf_fail) > half,
+              f"fails for both signs of α in {len(duf_fail)} of {len(SIMPLE_CASES)} ({', '.join(duf_fail) or 'none'})"
+              "; amplitude gap at α = +1: " + gaps((n, v[1.0]) for n, v in duffing.items()),
+              key="sect6-duffing-model", panels=panels),
+    ]
 
 
 def _pwl_accurate_claims(ctx):
