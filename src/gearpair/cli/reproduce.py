@@ -18,7 +18,8 @@ def register(sub) -> None:
     p.add_argument("names", nargs="*", metavar="NAME", help="panels or figures to reproduce (default all)")
     p.add_argument("--out", metavar="DIR", help="folder to write (new, empty, or an earlier reproduction with "
                    "--overwrite)")
-    p.add_argument("--quick", action="store_true", help="coarser resolution: all panels in about 2-3 minutes")
+    p.add_argument("--quick", action="store_true", help="coarser response diagrams, the same verdicts: all "
+                   "panels in about 1 minute once numba's caches are warm")
     p.add_argument("--overwrite", action="store_true", help="replace an earlier reproduction in --out")
     p.add_argument("--list", action="store_true", help="list the panels and exit")
     p.set_defaults(run=run)

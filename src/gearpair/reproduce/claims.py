@@ -13,7 +13,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["Claim", "Shift", "claim", "above", "both", "VERDICTS", "ERROR_BARS", "points", "share", "peak", "coexisting", "bend", "gap_to_dots",
+__all__ = ["Claim", "Shift", "claim", "above", "both", "VERDICTS", "ERROR_BARS", "points", "share", "peak",
+           "coexisting", "bend", "gap_to_dots",
            "RESONANCE_SIGMA"]
 
 RESONANCE_SIGMA = 3.0

@@ -308,8 +308,9 @@ def _agreement_claim(name: str, ctx: Context, text: str):
 def _fig5a(ctx: Context):
     name = "fig5"
     exact, approx, dots = ctx.exact(name), ctx.approximate(name), ctx.dots(name)
-    fig = _response_figure("Fig. 5(a): the paper's method against direct integration (dots), f0 = 0.3\n"
-                           + title_model(preset(name)), exact, approx, dots)
+    fig = _response_figure("Fig. 5(a): the paper's method against direct integration (dots), f0 = 0.3 (the paper's "
+                           "text; its caption's 0.03 is Fig. 4(d)'s case)\n" + title_model(preset(name)), exact, approx,
+                           dots)
     data = _dataset("fig5a", _diagram_vars("exact", exact) | _diagram_vars("analytic", approx)
                     | _dots_vars("direct", dots))
     return fig, data
@@ -323,8 +324,10 @@ def _fig5a_claims(ctx: Context):
                          "frequency range expressed by equation (3) is quite good."),
         claim("This forcing value (f0 = 0.3) was chosen because it gives rise to type I, II and III motions "
               "(at Ω = 0.61).", "the exact diagram has stable motions of types I, II and III at Ω = 0.61",
-              {"stable_types_at_0.61": at}, {"I", "II", "III"} <= set(at),
-              f"stable motions at Ω = 0.61: types {', '.join(sorted(at)) or 'none'}", key="fig5a-types",
+              {"stable_types_at_0.61": at, "f0": preset(name).paper["f0"]}, {"I", "II", "III"} <= set(at),
+              f"stable motions at Ω = 0.61: types {', '.join(sorted(at)) or 'none'}. Fig. 5 is computed with "
+              "f0 = 0.3, as the paper's text says; its caption's f0 = 0.03 is Fig. 4(d)'s case, which has no type I "
+              "or stable periodic type II motion and could not show Fig. 5(b-d)", key="fig5a-types",
               panels=("fig5a",)),
     ]
 

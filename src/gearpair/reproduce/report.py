@@ -179,9 +179,14 @@ def run(names, out, *, quick: bool = False, overwrite: bool = False, log=None) -
 
 
 def _panel(ctx: Context, name: str, folder: Path) -> dict:
+    import matplotlib
+
     result = PANELS[name].make(ctx)
-    for suffix in (".png", ".svg"):
-        result.figure.savefig(folder / f"{name}{suffix}", dpi=120)
+    # SVG text as text, not outlines: the legends (folds, period doublings, grazings) stay
+    # searchable and selectable.
+    with matplotlib.rc_context({"svg.fonttype": "none"}):
+        for suffix in (".png", ".svg"):
+            result.figure.savefig(folder / f"{name}{suffix}", dpi=120)
     data = result.data.assign_attrs(gearpair_version=__version__, Conventions="CF-1.10",
                                     source="gearpair reproduce", panel=name)
     data.to_netcdf(folder / f"{name}.nc")
@@ -196,7 +201,8 @@ against the forcing frequency Ω). Motion types, one colour each in every panel:
 u &gt; 1 throughout; <b>type II</b> (orange) impacts on one side: the teeth separate and meet on the drive side
 only; <b>type III</b> (red) double-sided impacts, both sides touched; <b>type IV</b> (green) no contact, free
 flight within the backlash (f0 = 0 only). Solid lines are stable motions, dashed unstable; thick lines period 1,
-thin period 2. The parameters are printed as the paper writes them (ε, ζ = εμ, f0, f1 with f̂1 = εf1, θ).</div>"""
+thin period 2. The parameters are printed as the paper writes them (ε, ζ = εμ, f0, f1 with f̂1 = εf1,
+θ).</div>"""
 
 
 def _commit(staging: Path, out: Path) -> None:

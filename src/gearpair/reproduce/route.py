@@ -102,9 +102,10 @@ def _period_claim(name: str, n: int):
         from ..steady import steady_state
 
         st = steady_state(ctx.history("fig10", omega, periods=64))
+        values = {"period": st.period or 0, "best_period": st.best_period, "deviation": st.deviation,
+                  "type": str(st.type.value) if st.type else ""}
         return [claim(f"The response at Ω = {omega:g} is an n = {n} periodic motion.", f"the settled window is "
-                      f"periodic with n = {n}", {"period": st.period or 0, "best_period": st.best_period,
-                                                  "deviation": st.deviation, "type": str(st.type.value) if st.type else ""},
+                      f"periodic with n = {n}", values,
                       st.period == n, f"period {st.period or 'none (not periodic)'}, type "
                       f"{st.type.value if st.type else '-'}, deviation {st.deviation:.1e}", key=f"{name}-period",
                       panels=(name,))]
