@@ -184,6 +184,7 @@ class Context:
                 # on one side only is of type II by the same rule of u_min and u_max).
                 "contact": [str(motion_type(a, b).value) for p in parts for a, b in zip(p.u_min, p.u_max)],
                 "sweep": np.repeat([1, -1], s.dots),
+                "poincare_u": np.concatenate([p.poincare[:, :, 0] for p in parts]),  # (values, periods)
             }
 
         return self._cached(("dots", name), compute)

@@ -89,12 +89,17 @@ def _draw_diagrams(ax, exact, approx=None, dots=None, xlim=None):
     return handles
 
 
-def _response_figure(title: str, exact, approx=None, dots=None, zoom=None):
-    """One response diagram; with ``zoom`` (an Ω range), a second panel magnifying it."""
-    fig, axes = _figure(2 if zoom else 1, width=7.5 if not zoom else 6.2)
+def _response_figure(title: str, exact, approx=None, dots=None, zoom=None, sections: bool = False):
+    """One response diagram; with ``zoom`` (an Ω range), a second panel magnifying it; with
+    ``sections``, a second panel of the dots' Poincaré points (an orbit diagram)."""
+    second = bool(zoom) or sections
+    fig, axes = _figure(2 if second else 1, width=7.5 if not second else 6.2)
     axes = np.atleast_1d(axes)
     handles = _draw_diagrams(axes[0], exact, approx, dots)
     axes[0].legend(handles=handles, fontsize=6.5, loc="upper right")
+    if sections:
+        _draw_sections(axes[1], dots)
+        axes[1].set_xlim(*axes[0].get_xlim())
     if zoom:
         _draw_diagrams(axes[1], exact, approx, dots, xlim=zoom)
         ok = [y for b in exact.branches for x, y in zip(b.values, b.u_max) if zoom[0] <= x <= zoom[1]]
@@ -171,15 +176,43 @@ def _fig4(name: str, f0_text: str, dots: bool = False):
     def draw(ctx: Context):
         exact, approx = ctx.exact(name), ctx.approximate(name)
         d = ctx.dots(name) if dots else None
-        fig = _response_figure(_title(name, f"effect of the constant forcing, f0 = {f0_text}"
-                                      + (": the exact periodic branches and what direct integration reaches"
-                                         if dots else "")), exact, approx, d)
+        title = _title(name, f"effect of the constant forcing, f0 = {f0_text}"
+                       + (": the exact periodic branches and what direct integration reaches" if dots else ""))
+        fig = _response_figure(title, exact, approx, d, sections=dots)
         variables = _diagram_vars("exact", exact) | _diagram_vars("analytic", approx)
         if d is not None:
-            variables |= _dots_vars("direct", d)
+            variables |= _dots_vars("direct", d) | {"direct_poincare_u": (
+                ("direct_dot", "direct_section"), d["poincare_u"], {"long_name": "u on the Poincaré section Ωt ≡ 0 "
+                                                                    "over each dot's window", "units": "1"})}
         return fig, _dataset(name, variables)
 
     return draw
+
+
+def _draw_sections(ax, dots):
+    """The direct-integration sweep as an orbit diagram: each value's Poincaré points (u),
+    coloured by the contacts of the motion; a chaotic attractor is a band, a period-n motion
+    n points."""
+    from matplotlib.lines import Line2D
+
+    kinds = np.array(dots["contact"])
+    periodic = np.asarray(dots["period"]) > 0
+    handles = []
+    for t, c in TYPE_COLOURS.items():
+        ok = kinds == t
+        if not ok.any():
+            continue
+        P = dots["poincare_u"][ok]
+        ax.plot(np.repeat(dots["values"][ok], P.shape[1]), P.ravel(), ".", ms=1.6, color=c, alpha=0.8)
+        handles.append(Line2D([], [], marker=".", ls="", color=c, label=f"type {t} contacts"))
+    chaotic = dots["values"][~periodic]
+    if chaotic.size:  # a tick under each value whose window is not periodic
+        ax.plot(chaotic, np.zeros_like(chaotic), "|", color="k", ms=8, transform=ax.get_xaxis_transform())
+        handles.append(Line2D([], [], marker="|", ls="", color="k", ms=8, label="tick: not periodic"))
+    ax.set_xlabel("Ω")
+    ax.set_ylabel("u on the Poincaré section")
+    ax.set_title("direct integration, swept up and down: the Poincaré points of each value", fontsize=8)
+    ax.legend(handles=handles, fontsize=6.5, loc="upper right")
 
 
 def _fig4a_claims(ctx, near: float = 1.0):
@@ -269,22 +302,33 @@ def _fig4d_claims(ctx):
     analytic_ii = share(a, ("II",))
     omegas = np.round(np.linspace(0.68, 1.2, s.start_omegas), 4)
     rows = ctx.starts_grid("fig4d", tuple(omegas))
-    periodic_ii = sum(1 for r in rows if r["period"] and r["type"] == "II")
+    periodic_ii = sum(1 for r in rows if r["period"] in (1, 2) and r["type"] == "II")
     one_sided_chaos = sum(1 for r in rows if not r["period"] and r["type"] == "II")
     lyap = {w: float(ctx.lyapunov("fig4d", w).exponents[0]) for w in (0.8, 1.0)}
+    # The sweep (Fig. 4(d)'s dots) meets subharmonic type II motions the diagram (n <= 2) does not follow.
+    dots = ctx.dots("fig4d")
+    sweep_ii = sorted({(int(p), round(float(w), 3)) for w, p, c in zip(dots["values"], dots["period"], dots["contact"])
+                       if p and c == "II"})
+    sweep_periods = sorted({p for p, _ in sweep_ii})
+    sweep_omegas = [w for _, w in sweep_ii]
     text = "With f0 = 0.03, type I gives way to stable type II (and III) periodic motions."
     return [
         claim(text, "the exact diagram or direct integration from a grid of starts finds a stable type II "
-              "periodic motion", {"exact_stable_type_II_share": exact_ii, "analytic_stable_type_II_share": analytic_ii,
+              "periodic motion of period 1 or 2 (the periods the paper draws)", {"exact_stable_type_II_share": exact_ii, "analytic_stable_type_II_share": analytic_ii,
                                   "starts": len(rows), "ended_periodic_type_II": periodic_ii,
-                                  "ended_non_periodic_one_sided": one_sided_chaos, "lambda1": lyap},
+                                  "ended_non_periodic_one_sided": one_sided_chaos, "lambda1": lyap,
+                                  "sweep_periodic_type_II": sweep_ii},
               exact_ii > 0 or periodic_ii > 0,
               f"exact continuation: stable type II over {_pct(exact_ii)} of the range (the paper's method: "
               f"{_pct(analytic_ii)}); of {len(rows)} starts at Ω = {', '.join(f'{w:g}' for w in omegas)}, "
-              f"{periodic_ii} end on a periodic type II motion and {one_sided_chaos} on a non-periodic motion with "
+              f"{periodic_ii} end on a periodic type II motion of period 1 or 2 and {one_sided_chaos} on a non-periodic motion with "
               f"impacts on one side only; λ1 = {lyap[0.8]:+.3f} at Ω = 0.8, {lyap[1.0]:+.3f} at 1.0"
               + (" (chaotic: what the paper draws as type II there is a chaotic attractor of single-sided impacts)"
-                 if one_sided_chaos and min(lyap.values()) > 0 else ""), key="fig4d-type-II", panels=("fig4d",)),
+                 if one_sided_chaos and min(lyap.values()) > 0 else "")
+              + (f"; the sweep meets periodic type II motions only of period {', '.join(map(str, sweep_periods))} "
+                 f"(subharmonics the paper does not draw), at Ω = {min(sweep_omegas):g} to {max(sweep_omegas):g}"
+                 if sweep_ii else "; the sweep meets no periodic type II motion"), key="fig4d-type-II",
+              panels=("fig4d",)),
     ]
 
 
