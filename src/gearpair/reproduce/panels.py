@@ -321,8 +321,8 @@ def _fig4d_claims(ctx):
               exact_ii > 0 or periodic_ii > 0,
               f"exact continuation: stable type II over {_pct(exact_ii)} of the range (the paper's method: "
               f"{_pct(analytic_ii)}); of {len(rows)} starts at Ω = {', '.join(f'{w:g}' for w in omegas)}, "
-              f"{periodic_ii} end on a periodic type II motion of period 1 or 2 and {one_sided_chaos} on a non-periodic motion with "
-              f"impacts on one side only; λ1 = {lyap[0.8]:+.3f} at Ω = 0.8, {lyap[1.0]:+.3f} at 1.0"
+              f"{periodic_ii} end on a periodic type II motion of period 1 or 2 and {one_sided_chaos} on a "
+              f"non-periodic motion with impacts on one side only; λ1 = {lyap[0.8]:+.3f} at Ω = 0.8, {lyap[1.0]:+.3f} at 1.0"
               + (" (chaotic: what the paper draws as type II there is a chaotic attractor of single-sided impacts)"
                  if one_sided_chaos and min(lyap.values()) > 0 else "")
               + (f"; the sweep meets periodic type II motions only of period {', '.join(map(str, sweep_periods))} "
