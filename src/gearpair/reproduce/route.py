@@ -24,7 +24,10 @@ FIG10_OMEGA = {"fig10a": 0.226, "fig10b": 0.22195, "fig10c": 0.2215, "fig10d": 0
 PAPER_CRISIS = 0.221314
 PAPER_CHAOS = 0.2203
 WINDOW_E = 80.0  # periods Fig. 10(e) draws: enough to see the n = 4 pattern and the chaos, few enough to read
-REGULAR, IRREGULAR = "C0", "C3"  # regular (n = 4-like) and irregular section points, in every panel
+# Regular (n = 4-like) and irregular section points, in every panel; neither is a motion type's
+# colour (I blue, II orange, III red, IV green), which mean the same in every panel of the run.
+REGULAR, IRREGULAR = "C4", "C5"
+POINTS = "C4"  # Poincaré points on a history
 
 
 def _pct(x: float) -> str:
@@ -299,7 +302,7 @@ def _short(ax_t, ax_p, tr, shown: int, label: str):
     ax_t.plot((tr.t[keep] - tr.t[0]) / T, tr.u[keep], lw=1.0, color="k")
     k = (tr.poincare_t - tr.t[0]) / T
     here = k <= shown
-    ax_t.plot(k[here], tr.poincare[here, 0], "o", ms=4, color="C3", label="Poincaré points (Ωt ≡ 0 mod 2π)")
+    ax_t.plot(k[here], tr.poincare[here, 0], "o", ms=4, color=POINTS, label="Poincaré points (Ωt ≡ 0 mod 2π)")
     _walls(ax_t)
     ax_t.set_xlabel(f"t / T (after {label})")
     ax_t.set_ylabel("u")
@@ -307,7 +310,7 @@ def _short(ax_t, ax_p, tr, shown: int, label: str):
     ax_p.plot(tr.u[keep], tr.v[keep], lw=0.6, color="0.35")
     P = tr.poincare[here]
     distinct = len(np.unique(np.round(P, 3), axis=0))
-    ax_p.plot(P[:, 0], P[:, 1], "o", ms=6, color="C3", mfc="none", mew=1.5,
+    ax_p.plot(P[:, 0], P[:, 1], "o", ms=6, color=POINTS, mfc="none", mew=1.5,
               label=f"{len(P)} Poincaré points, {distinct} distinct")
     _walls(ax_p, vertical=True)
     ax_p.set_xlabel("u")
