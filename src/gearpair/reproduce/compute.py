@@ -14,7 +14,7 @@ import numpy as np
 
 from ..presets import PRESETS, preset
 
-__all__ = ["Settings", "QUICK", "FULL", "Context"]
+__all__ = ["Settings", "QUICK", "FULL", "Context", "dataset"]
 
 
 @dataclass(frozen=True)
@@ -67,6 +67,14 @@ CRISIS_PERIODS = 3000
 
 SECOND_CRISIS_GRID = (0.2206, 0.2205, 0.2204, 0.2203, 0.2202, 0.2201, 0.2200, 0.2199)
 """Ω at which the lifetime of the chaos is measured, to locate the second crisis (back to n = 1)."""
+
+
+def dataset(title: str, variables: dict, **attrs):
+    """An xarray Dataset of a panel's data from {name: (dims, values, attributes)}."""
+    import xarray as xr
+
+    return xr.Dataset({k: xr.Variable(dims, data, a) for k, (dims, data, a) in variables.items()},
+                      attrs={"title": title, **attrs})
 
 
 def omega_range(name: str) -> tuple[float, float]:

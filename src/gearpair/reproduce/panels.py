@@ -19,7 +19,7 @@ from ..encoding import type_codes
 from ..plotting.response import TYPE_COLOURS, draw_response, legend_handles, title_model
 from ..presets import PRESETS, preset
 from .claims import RESONANCE_SIGMA, bend, claim, coexisting, gap_to_dots, peak, points, share
-from .compute import Context
+from .compute import Context, dataset as _dataset
 from .route import FIG10_CLAIMS, draw_fig10, draw_fig11, fig11_claims
 
 __all__ = ["PANELS", "Panel", "PanelResult", "GROUPS"]
@@ -153,13 +153,6 @@ def _history_vars(prefix: str, tr, periods: float | None = None) -> dict:
         f"{prefix}_u": (dim, u, {"long_name": "relative displacement u (backlash units)", "units": "1"}),
         f"{prefix}_v": (dim, v, {"long_name": "velocity u'", "units": "1"}),
     }
-
-
-def _dataset(title: str, variables: dict, **attrs):
-    import xarray as xr
-
-    return xr.Dataset({k: xr.Variable(dims, data, a) for k, (dims, data, a) in variables.items()},
-                      attrs={"title": title, **attrs})
 
 
 def _title(name: str, text: str) -> str:

@@ -15,7 +15,7 @@ import numpy as np
 from ..plotting.response import title_model
 from ..presets import PRESETS
 from .claims import Shift, above, both, claim
-from .compute import BAND, Context
+from .compute import BAND, Context, dataset as _dataset
 
 __all__ = ["FIG10_OMEGA", "draw_fig10", "draw_fig11", "FIG10_CLAIMS", "fig11_claims", "growth_omegas"]
 
@@ -345,8 +345,6 @@ def ctx_transient(sec) -> int:
 
 def draw_fig10(name: str, ctx: Context):
     """The panel ``name`` (fig10a ... fig10f): figure and data."""
-    from .panels import _dataset
-
     s = ctx.settings
     omega = FIG10_OMEGA[name]
     letter = name[-1]
@@ -445,8 +443,6 @@ def draw_fig10(name: str, ctx: Context):
 
 
 def draw_fig11(ctx: Context):
-    from .panels import _dataset
-
     crisis = ctx.crisis()
     fig, axes = _figure(2, 2, 10.4, 9.2)
     data = {}
