@@ -2,7 +2,8 @@
 
 Two period-1 type III motions coexist at Ω = 0.226 (ε = 0.03, μ = 0.1, f0 = 0, f1 = 2.5);
 each doubles its period in a cascade as Ω decreases. Prints, for each, the Ω of every
-period doubling and the stability of each branch at the paper's sample values.
+period doubling and the stability of each branch at the paper's sample values; then the two
+crises `gearpair reproduce` judges Figs. 10 and 11 by (`Context.crisis`, `Context.second_crisis`).
 
 Run:  python tools/fig10_cascade.py
 """
@@ -37,6 +38,15 @@ def main():
             stable = [br.period for br in chain for j in range(len(br) - 1)
                       if (br.values[j] - omega) * (br.values[j + 1] - omega) <= 0 and br.stable[j]]
             print(f"  Ω = {omega}: stable period(s) {sorted(set(stable)) or 'none'}   (paper: {said})")
+
+    from gearpair.reproduce import QUICK, Context
+
+    ctx = Context(QUICK)
+    crisis, second = ctx.crisis(), ctx.second_crisis()
+    print(f"\ncrisis of the n = 4 cascade (its band followed in steps down to 1e-8): Ω = {crisis['omega']:.8f} "
+          f"({100 * (crisis['omega'] - 0.221314) / 0.221314:+.3f} % from the paper's 0.221314)")
+    print(f"end of the chaotic attractor (lifetimes from 5 states on it): between Ω = {second['bracket'][0]} and "
+          f"{second['bracket'][1]}" if second["bracket"] else "end of the chaotic attractor: not in the grid")
 
 
 if __name__ == "__main__":
