@@ -4,8 +4,8 @@ A representative subset runs at --quick resolution in every suite (a response di
 paper's method overlaid, a Fig. 5 time history against direct integration, a Fig. 10 history,
 the Fig. 11 sections, which locate the model's crisis); the verdicts of Figs. 10 and 11 (where
 chaotic measurements could flip them) are computed at both resolutions without drawing. The whole
-set, and all verdicts at both resolutions, are the slow tests (GEARPAIR_SLOW=1, about 1 and 3
-minutes on two shared cores with warm numba caches).
+set, and all verdicts at both resolutions, are the slow tests (GEARPAIR_SLOW=1, together about
+100 s on two shared cores with warm numba caches; the rest of the file about 60 s).
 """
 
 from __future__ import annotations
@@ -153,8 +153,8 @@ def test_an_error_bar_that_straddles_the_threshold_leaves_the_claim_undecided():
 
 def test_the_route_to_chaos_gets_the_same_verdicts_at_both_resolutions():
     # The claims of Figs. 10 and 11 rest on chaotic orbits (intervals, lifetimes, λ1), where a
-    # window's length could change a verdict: computed without drawing (about 15 s per
-    # resolution), they agree with each other and with EXPECTED.
+    # window's length could change a verdict: computed without drawing (about 16 s for both
+    # resolutions), they agree with each other and with EXPECTED.
     quick, full = (verdicts(["fig10", "fig11"], quick=q) for q in (True, False))
     assert {k: c["verdict"] for k, c in quick.items()} == {k: c["verdict"] for k, c in full.items()} == {
         k: v for k, v in EXPECTED.items() if k in quick}
@@ -232,7 +232,7 @@ def test_index_html_in_headless_chromium_shows_every_image(subset, tmp_path):
     assert pixels.std() > 0.05 and rows_with_ink > 0.3, (pixels.std(), rows_with_ink)
 
 
-@pytest.mark.skipif(os.environ.get("GEARPAIR_SLOW") != "1", reason="slow (2-3 min); set GEARPAIR_SLOW=1")
+@pytest.mark.skipif(os.environ.get("GEARPAIR_SLOW") != "1", reason="slow (about 1 min); set GEARPAIR_SLOW=1")
 def test_all_panels_at_quick_resolution(tmp_path):
     report = run(["all"], tmp_path / "all", quick=True)
     assert not report.failed
@@ -241,9 +241,9 @@ def test_all_panels_at_quick_resolution(tmp_path):
     assert np.isfinite(doc["seconds"])
 
 
-@pytest.mark.skipif(os.environ.get("GEARPAIR_SLOW") != "1", reason="slow (about 3 min); set GEARPAIR_SLOW=1")
+@pytest.mark.skipif(os.environ.get("GEARPAIR_SLOW") != "1", reason="slow (about 1 min); set GEARPAIR_SLOW=1")
 def test_quick_and_full_resolution_give_the_same_verdict_for_every_claim():
-    # Without drawing: the claims alone, at the two resolutions (about 50 s quick, 2 min full).
+    # Without drawing: the claims alone, at the two resolutions (together about 1 min, warm caches).
     quick, full = (verdicts(["all"], quick=q) for q in (True, False))
     assert {k: c["verdict"] for k, c in quick.items()} == {k: c["verdict"] for k, c in full.items()} == EXPECTED
 
