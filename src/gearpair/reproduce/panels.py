@@ -17,7 +17,7 @@ import numpy as np
 
 from ..encoding import type_codes
 from ..plotting.response import TYPE_COLOURS, draw_response, legend_handles, title_model
-from ..presets import PRESETS, preset
+from ..presets import preset
 from .claims import RESONANCE_SIGMA, bend, claim, coexisting, gap_to_dots, peak, points, share
 from .compute import Context, dataset as _dataset
 from .route import FIG10_CLAIMS, draw_fig10, draw_fig11, fig11_claims

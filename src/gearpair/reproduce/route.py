@@ -81,8 +81,8 @@ def _lam_text(v: dict) -> str:
 
 def growth_omegas(ctx: Context) -> list[float]:
     """From just below the model's crisis down to the lowest Ω where the chaos is an attractor."""
-    lowest = ctx.second_crisis()["bracket"]
-    end = lowest[1] if lowest else PAPER_CHAOS
+    bracket = ctx.second_crisis()["bracket"]  # (highest Ω where starts settle, lowest where none does)
+    end = bracket[1] if bracket else PAPER_CHAOS
     grid = [w for w in (0.2212, 0.2210, 0.2208, 0.2206, 0.2205, 0.2204, 0.2203) if w >= end]
     return [ctx.crisis()["below"], *grid]
 
@@ -333,13 +333,13 @@ def _section_strip(ax, sec, omega: float, label: str):
     ax.plot(k[reg], P[reg, 0], ".", ms=1.5, color=REGULAR, label=f"regular ({reg.sum()} points)")
     ax.plot(k[~reg], P[~reg, 0], ".", ms=1.5, color=IRREGULAR, label=f"irregular ({(~reg).sum()} points)")
     ax.set_ylabel("u on the section")
-    ax.set_xlabel(f"t / T (after {ctx_transient(sec)} periods; {label})")
+    ax.set_xlabel(f"t / T (after {_transient(sec)} periods; {label})")
     ax.set_xlim(0, len(k))
     ax.legend(fontsize=7, loc="upper right", markerscale=5)
     ax.set_title(f"Ω = {omega:.7g}", fontsize=9, loc="left")
 
 
-def ctx_transient(sec) -> int:
+def _transient(sec) -> int:
     return int(round(sec.trajectory.window.transient))
 
 
@@ -397,7 +397,7 @@ def draw_fig10(name: str, ctx: Context):
             ax.plot(k[keep], np.where(regular_t, np.nan, u), lw=0.6, color=IRREGULAR, label="irregular interval")
             _walls(ax)
             ax.set_xlim(lo, lo + WINDOW_E)
-            ax.set_xlabel(f"t / T (after {ctx_transient(sec)} periods)")
+            ax.set_xlabel(f"t / T (after {_transient(sec)} periods)")
             ax.set_ylabel("u")
             ax.legend(fontsize=7, loc="upper right")
             ax.set_title(f"Ω = {w:.7g}" + (" (the paper's value)" if tag == "paper" else
