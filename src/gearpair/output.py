@@ -10,38 +10,231 @@ The rule, the same for every command and format:
    is renamed into place as soon as its empty layout is written, so that the chunks it receives
    survive a crash; it says whether it is complete in its own attributes.
 3. **Nothing is deleted that gearpair did not create**: only its own temporaries, and with
-   ``overwrite`` the file or gearpair store being replaced, after the new one is in place.
+   ``overwrite`` the file or gearpair store being replaced, after the new one is in place. A
+   store is replaced only when everything in it is gearpair's (its metadata, its arrays' chunks):
+   a file of anyone else's inside it refuses the overwrite, naming the file.
+4. **One writer per target**: a lock file beside the target (``.NAME.lock``, created exclusively,
+   holding the writer's host, process id and start time) is taken before the target is checked
+   and held until the output is in place (a store: until the run ends). A second writer, or a
+   ``resume`` of a store being written, is refused naming the holder; a lock whose holder is no
+   longer running on this host is stale: it is taken over, with a warning that says so.
 
 :class:`Outputs` groups the outputs of one command, so that either all of them appear or none.
 """
 
 from __future__ import annotations
 
+import atexit
 import contextlib
+import json
 import os
+import re
 import shutil
+import socket
+import time
 import uuid
+import warnings
 from pathlib import Path
 
-__all__ = ["Output", "Outputs", "STORE_MARKER", "is_gearpair_store"]
+__all__ = ["Output", "Outputs", "STORE_MARKER", "is_gearpair_store", "foreign_files", "TargetInUse",
+           "StaleLockWarning", "lock_holder", "release_locks"]
 
 # A Zarr store gearpair wrote has this attribute (so --overwrite never replaces a user's folder).
 STORE_MARKER = "gearpair_store"
+# Every Dataset gearpair writes names its result type in this attribute (io.datasets.RESULT_ATTR).
+_RESULT_ATTR = "gearpair_result"
 
 
-def is_gearpair_store(path: Path) -> bool:
-    """Whether ``path`` is a Zarr store gearpair wrote (its root attributes carry the marker)."""
-    import json
+class TargetInUse(ValueError):
+    """Another gearpair run holds the target's lock (a conflict, refused before any work: exit 2,
+    as for a target that exists)."""
 
+
+class StaleLockWarning(UserWarning):
+    """A lock left by a run that is no longer running was taken over."""
+
+
+# --------------------------------------------------------------------------- the lock
+
+
+def _lock_path(target: Path) -> Path:
+    return target.with_name(f".{target.name}.lock")
+
+
+def _read_lock(path: Path) -> dict | None:
+    try:
+        doc = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    return doc if isinstance(doc, dict) and {"host", "pid"} <= set(doc) else None
+
+
+def _running(pid) -> bool:
+    try:
+        os.kill(int(pid), 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError, ValueError):
+        return True  # someone else's process (or a number we cannot ask about): assume alive
+    return True
+
+
+_HELD: dict[Path, "_Lock"] = {}  # this process's locks, by lock file
+
+
+def _holder_text(doc: dict) -> str:
+    return f"pid {doc['pid']} on host {doc['host']}" + (f" (since {doc['started']})" if doc.get("started") else "")
+
+
+def lock_holder(target) -> dict | None:
+    """The live writer of ``target`` (host, pid, started), or None when no run holds its lock."""
+    target = Path(target)
+    doc = _read_lock(_lock_path(target))
+    if doc is None:
+        return None
+    if doc["host"] == socket.gethostname() and not _running(doc["pid"]):
+        return None
+    return doc
+
+
+class _Lock:
+    """The exclusive lock file of one target, held by this process."""
+
+    def __init__(self, target: Path, option: str):
+        self.target = target
+        self.option = option
+        self.path = _lock_path(target)
+        self.text = json.dumps({"host": socket.gethostname(), "pid": os.getpid(),
+                                "started": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+                                "target": self.target.name})
+
+    def _stale(self, doc: dict) -> bool:
+        if doc["host"] != socket.gethostname():
+            return False  # another machine's process cannot be asked: only its user knows
+        if int(doc["pid"]) == os.getpid():
+            return self.path not in _HELD  # left by an earlier run in this process
+        return not _running(doc["pid"])
+
+    def acquire(self) -> None:
+        for _ in range(100):
+            try:
+                fd = os.open(self.path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+            except FileExistsError:
+                doc = _read_lock(self.path)
+                if doc is None:  # being written this instant by its creator, or not a lock of ours
+                    time.sleep(0.02)
+                    continue
+                if not self._stale(doc):
+                    again = "" if doc["host"] == socket.gethostname() else (
+                        f"; if that run is gone, remove {self.path}")
+                    raise TargetInUse(f"{self.option} {self.target} is in use by {_holder_text(doc)}: "
+                                      f"another gearpair run is writing it{again}")
+                self._take_over(doc)
+                continue
+            with os.fdopen(fd, "w") as fh:
+                fh.write(self.text)
+            _HELD[self.path] = self
+            return
+        raise TargetInUse(f"{self.option} {self.target} is locked by {self.path}, which is not a lock gearpair can "
+                          "read: remove it if no gearpair run is writing the target")
+
+    def _take_over(self, doc: dict) -> None:
+        # Moved aside under a name of our own, so that of two runs taking over at once only one
+        # removes it; a lock that changed meanwhile (a live writer's) is put back.
+        aside = self.path.with_name(f"{self.path.name}.{uuid.uuid4().hex[:8]}.stale")
+        try:
+            os.rename(self.path, aside)
+        except FileNotFoundError:
+            return
+        if _read_lock(aside) != doc:
+            with contextlib.suppress(OSError):
+                os.link(aside, self.path)
+            aside.unlink(missing_ok=True)
+            return
+        aside.unlink(missing_ok=True)
+        warnings.warn(f"{self.option} {self.target}: took over the stale lock of {_holder_text(doc)}, "
+                      "which is no longer running", StaleLockWarning, stacklevel=4)
+
+    def release(self) -> None:
+        if _HELD.get(self.path) is not self:
+            return
+        del _HELD[self.path]
+        with contextlib.suppress(OSError):
+            if self.path.read_text() == self.text:
+                self.path.unlink()
+
+
+def release_locks() -> None:
+    """Release every lock this process holds (the end of a command; at exit)."""
+    for lock in list(_HELD.values()):
+        lock.release()
+
+
+atexit.register(release_locks)
+
+
+# --------------------------------------------------------------------------- what is gearpair's
+
+_CHUNK_KEY = re.compile(r"^\d+(\.\d+)*$")
+_GROUP_FILES = {".zgroup", ".zattrs", ".zmetadata"}
+_ARRAY_FILES = {".zarray", ".zattrs"}
+
+
+def _root_attrs(path: Path) -> dict:
     for meta in ("zarr.json", ".zattrs"):
         try:
             doc = json.loads((path / meta).read_text())
         except (OSError, ValueError):
             continue
         attrs = doc.get("attributes", doc) if meta == "zarr.json" else doc
-        if isinstance(attrs, dict) and STORE_MARKER in attrs:
-            return True
-    return False
+        if isinstance(attrs, dict):
+            return attrs
+    return {}
+
+
+def _own_arrays(path: Path) -> set[str]:
+    """The arrays gearpair wrote in a store: those of its consolidated metadata (written by
+    gearpair at creation and at the end), else the folders holding array metadata."""
+    try:
+        meta = json.loads((path / ".zmetadata").read_text())["metadata"]
+        return {key.split("/")[0] for key in meta if key.endswith("/.zarray")}
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        return {p.name for p in path.iterdir() if (p / ".zarray").is_file()}
+
+
+def foreign_files(path) -> list[Path]:
+    """The files and folders inside store ``path`` that gearpair did not write: anything but the
+    group's metadata and, in each of its arrays' folders, the array's metadata and chunks."""
+    path = Path(path)
+    own = _own_arrays(path)
+    out = []
+
+    def chunks(folder: Path):
+        for p in sorted(folder.iterdir()):
+            if p.is_dir() and not p.is_symlink() and p.name.isdigit():
+                chunks(p)  # "/"-separated chunk keys
+            elif not (p.is_file() and not p.is_symlink() and (_CHUNK_KEY.match(p.name) or p.name in _ARRAY_FILES)):
+                out.append(p)
+
+    for p in sorted(path.iterdir()):
+        if p.name in _GROUP_FILES and p.is_file() and not p.is_symlink():
+            continue
+        if p.name in own and p.is_dir() and not p.is_symlink():
+            chunks(p)
+        else:
+            out.append(p)
+    return out
+
+
+def is_gearpair_store(path: Path) -> bool:
+    """Whether ``path`` is a resumable Zarr store gearpair wrote (its root attributes carry the marker)."""
+    return Path(path).is_dir() and STORE_MARKER in _root_attrs(Path(path))
+
+
+def _is_gearpair_zarr(path: Path) -> bool:
+    """A store, or a Zarr Dataset gearpair wrote (its attributes name the result type)."""
+    attrs = _root_attrs(path) if path.is_dir() else {}
+    return STORE_MARKER in attrs or _RESULT_ATTR in attrs
 
 
 class Output:
@@ -77,10 +270,23 @@ class Output:
             raise ValueError(f"{option} must be in an existing folder, got {str(self.path)!r}")
         if not os.access(folder, os.W_OK):
             raise ValueError(f"{option} must be in a writable folder, got {str(self.path)!r}")
-        exists = self.path.exists() or self.path.is_symlink()
+        # The lock first, then the target's state: what is checked cannot change under us.
+        self._lock = _Lock(self.path, option)
+        self._lock.acquire()
+        try:
+            self._check_target()
+        except BaseException:
+            self.release()
+            raise
+
+    def _flag(self, f: str) -> str:
         # The command line says --resume; the Python API resume=True.
-        flag = (lambda f: f"--{f}") if option.startswith("--") else (lambda f: f"{f}=True")
-        if resume:
+        return f"--{f}" if self.option.startswith("--") else f"{f}=True"
+
+    def _check_target(self) -> None:
+        option, flag = self.option, self._flag
+        exists = self.path.exists() or self.path.is_symlink()
+        if self.resume:
             if not self.store:
                 raise ValueError(f"{flag('resume')} needs a .zarr store, got {option} {self.path}")
             if not exists:
@@ -89,11 +295,33 @@ class Output:
             if not is_gearpair_store(self.path):
                 raise ValueError(f"{option} {self.path} is not a store written by gearpair: cannot resume it")
         elif exists:
-            if not overwrite:
+            if not self.overwrite:
                 raise ValueError(f"{option} {self.path} exists: pass {flag('overwrite')} to replace it"
                                  + (f", or {flag('resume')} to continue it" if self.store else ""))
-            if self.path.is_dir() and not (self.store and is_gearpair_store(self.path)):
+            self._check_replaceable()
+
+    def _check_replaceable(self) -> None:
+        """An existing target may be replaced: a file (not a folder), or a folder that is a Zarr
+        output of gearpair's holding nothing but what gearpair wrote."""
+        option = self.option
+        if self.path.is_symlink():
+            raise ValueError(f"{option} {self.path} is a symbolic link: it is never replaced")
+        if self.path.is_dir():
+            if not (self.store and _is_gearpair_zarr(self.path)):
                 raise ValueError(f"{option} {self.path} is a folder gearpair did not write: it is never replaced")
+            foreign = foreign_files(self.path)
+            if foreign:
+                more = f" (and {len(foreign) - 1} more)" if len(foreign) > 1 else ""
+                raise ValueError(f"{option} {self.path} holds {foreign[0].relative_to(self.path)}{more}, which "
+                                 "gearpair did not write: the store is not replaced and nothing in it is deleted")
+        elif self.store:
+            raise ValueError(f"{option} {self.path} is a file, not a store gearpair wrote: it is never replaced")
+
+    def release(self) -> None:
+        """Let other runs write the target (idempotent)."""
+        lock = getattr(self, "_lock", None)
+        if lock is not None:
+            lock.release()
 
     @property
     def exists(self) -> bool:
@@ -117,19 +345,40 @@ class Output:
             raise
 
     def commit(self) -> Path:
-        """Put the finished temporary in place of the target (replacing it when allowed)."""
+        """Put the finished temporary in place of the target (replacing it when allowed).
+
+        The target is checked again (a run lasts; the user may have put something there or
+        into the store being replaced); on any failure the temporary is removed and the
+        target left as it was. A file's lock is released; a store's is held until the run
+        ends (:meth:`release`)."""
         temp = self._temp
         if temp is None or not temp.exists():
             raise RuntimeError(f"internal error: {self.option} {self.path} was not written")
-        if self.path.is_dir() and not self.path.is_symlink():
-            # os.replace cannot put a folder over a folder: move the old one aside first.
-            old = self.path.with_name(f".{self.path.name}.{uuid.uuid4().hex[:8]}.old")
-            os.replace(self.path, old)
-            os.replace(temp, self.path)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            os.replace(temp, self.path)
+        try:
+            if self.path.exists() or self.path.is_symlink():
+                if not self.overwrite:
+                    raise ValueError(f"{self.option} {self.path} appeared while this run was writing it: "
+                                     "it is left as it is (nothing was written)")
+                self._check_replaceable()
+            if self.path.is_dir():
+                # os.replace cannot put a folder over a folder: move the old one aside first.
+                old = self.path.with_name(f".{self.path.name}.{uuid.uuid4().hex[:8]}.old")
+                os.replace(self.path, old)
+                try:
+                    os.replace(temp, self.path)
+                except BaseException:
+                    os.replace(old, self.path)
+                    raise
+                shutil.rmtree(old, ignore_errors=True)
+            else:
+                os.replace(temp, self.path)
+        except BaseException:
+            self.discard()
+            self.release()
+            raise
         self._temp = None
+        if not self.store:
+            self.release()
         return self.path
 
     def discard(self) -> None:
@@ -152,9 +401,9 @@ class Outputs:
         """Check one more output now; None when ``path`` is None (not asked for)."""
         if path is None:
             return None
+        if any(o.path.resolve() == Path(path).resolve() for o in self.items):
+            raise ValueError(f"{option} {path} is also another output of this command")
         out = Output(path, suffixes, option, overwrite=overwrite, resume=resume)
-        if any(o.path.resolve() == out.path.resolve() for o in self.items):
-            raise ValueError(f"{option} {out.path} is also another output of this command")
         self.items.append(out)
         return out
 
@@ -166,5 +415,8 @@ class Outputs:
             self.discard()
 
     def discard(self) -> None:
+        """Remove the temporaries; release the files' locks (a store's is released at the end of the run)."""
         for o in self.items:
             o.discard()
+            if not o.store:
+                o.release()

@@ -113,6 +113,9 @@ def main(argv=None) -> int:
             try:
                 return args.run(args)
             finally:
+                from ..output import release_locks
+
+                release_locks()  # the outputs' locks (a store's is held until the command ends)
                 shown.summary()
                 set_command_line(None)
                 if args.verbose:

@@ -111,19 +111,28 @@ def bifurcation_diagram(model, parameter: str = "omega", values=None, *, start=N
     lyapunov = _validate.flag("lyapunov", lyapunov)
     blocks = check_blocks(blocks, window.periods) if lyapunov else blocks
     y0 = np.array([_validate.real("u0", u0), _validate.real("v0", v0)])
-    y = y0
     check_memory(values.size, window)
     models = [with_parameter(model, parameter, v) for v in values]  # every value checked before any work
     if resume and store is None:
         raise ValueError("resume needs a store")
 
+    output = as_output(store, (".zarr",), resume=resume) if store is not None else None
+    try:
+        return _diagram(models, parameter, values, y0, window, first_transient, lyapunov, blocks, progress, output,
+                        on_value)
+    finally:
+        if output is not None and output is not store:  # the lock of an Output made here (a path given)
+            output.release()
+
+
+def _diagram(models, parameter, values, y0, window, first_transient, lyapunov, blocks, progress, output, on_value):
+    y = y0
     N = values.size
     rows = _Rows(N, window.periods, lyapunov)
     sweep_store = None
-    if store is not None:
-        sweep_store = SweepStore(as_output(store, (".zarr",), resume=resume),
-                                 _template(rows, parameter, values, models[0], window, first_transient, y0, lyapunov,
-                                           blocks))
+    if output is not None:
+        sweep_store = SweepStore(output, _template(rows, parameter, values, models[0], window, first_transient, y0,
+                                                   lyapunov, blocks))
     done = N
     begin = 0
     if sweep_store is not None:

@@ -241,10 +241,20 @@ def run_grid(job: GridJob, executor=None, *, store=None, resume: bool = False, c
     if chunk_size is not None:
         _validate.count("chunk_size", chunk_size, 1)
     rows = max(1, (chunk_size or DEFAULT_CHUNK_POINTS) // n2)
-    output = as_output(store, (".zarr", ".nc"), resume=resume) if store is not None else None
-    if resume and output is None:
+    if resume and store is None:
         raise ValueError("resume needs a store")
+    output = as_output(store, (".zarr", ".nc"), resume=resume) if store is not None else None
+    try:
+        return _run(job, executor, output, rows, progress, label, on_chunk)
+    finally:
+        if output is not None and output is not store:  # the lock of an Output made here (a path given)
+            output.release()
 
+
+def _run(job, executor, output, rows, progress, label, on_chunk):
+    from ..execution import Progress
+
+    n1, n2 = job.shape
     ds, encoding = template(job, rows)
     grid_store = GridStore(output, ds, encoding, rows) if output is not None and output.store else None
     if grid_store is not None:
