@@ -292,6 +292,7 @@ VARIABLES = {
     "chunk_done": ("1", "1 when the chunk is stored and verified"),
     "chunk_digest": ("1", "blake2b-64 of each variable's rows of the chunk"),
     "done": ("1", "1 when the value is stored and verified"),
+    "computed": ("1", "1 where the value was computed (a result read from an unfinished store)"),
     "digest": ("1", "blake2b-64 of each variable at the value"),
     "order": ("1", "order: multiple of the mesh frequency"),
     "omega": ("1", "mesh frequency Omega over omega0"),

@@ -65,6 +65,25 @@ class _Result:
                 f"<table style='margin:0'>{rows}</table></div>")
 
 
+def _incomplete_line(computed, what: str) -> list[str]:
+    """The line an incomplete result adds to its summary (none for a complete one)."""
+    if computed is None or np.all(computed):
+        return []
+    return [f"incomplete: {int(np.count_nonzero(computed))} of {np.size(computed)} {what} computed (the others "
+            "are missing: NaN, masked, None)"]
+
+
+class _Incomplete:
+    """``computed`` (None: all) and ``complete``, for results read from an unfinished store."""
+
+    computed = None
+
+    @property
+    def complete(self) -> bool:
+        """Every value was computed (a result read from an interrupted store is not)."""
+        return self.computed is None or bool(np.all(self.computed))
+
+
 def _model_line(model) -> str:
     text = f"Ω = {model.omega:.6g}, ζ = {model.zeta:.4g}, f0 = {model.f0:.4g}"
     return text + (" (physical scales)" if model.scales is not None else "")
@@ -81,7 +100,7 @@ def _range(a) -> str:
 
 
 def _periods(period) -> str:
-    values, counts = np.unique(np.asarray(period), return_counts=True)
+    values, counts = np.unique(np.ma.compressed(period), return_counts=True)  # computed values only
     return ", ".join(f"{'n = ' + str(v) if v else 'not periodic'}: {c}" for v, c in zip(values, counts))
 
 
@@ -467,8 +486,8 @@ class ResponseDiagram(_Result):
 
     @property
     def complete(self) -> bool:
-        """No budget cut the search short."""
-        return not self.budget
+        """No budget cut the search short, and it was not interrupted."""
+        return not self.budget and not self.message.startswith("interrupted")
 
     def _summary(self) -> list[str]:
         periods = sorted({b.period for b in self.branches})
@@ -543,7 +562,7 @@ class LyapunovExponents(_Result):
 
 
 @dataclass(frozen=True, repr=False)
-class BifurcationDiagram(_Result):
+class BifurcationDiagram(_Incomplete, _Result):
     """An orbit diagram: a sweep of one parameter following the attractor.
 
     Point i starts from the final state of point i - 1 (the first from ``u0, v0``), on the
@@ -580,6 +599,10 @@ class BifurcationDiagram(_Result):
     physical : dict or None
         :data:`gearpair.physical.QUANTITIES`, one array entry per point, once
         :func:`gearpair.physical.with_physical` has filled it (a model with physical scales).
+    computed : ndarray of bool, shape (N,), or None
+        Which values were computed; None when all were. A diagram read from an interrupted
+        store has the values it never computed missing: ``period`` masked, NaN in the float
+        arrays, None in ``types`` and ``status``; ``complete`` is False.
     """
 
     _plotter = "plot_bifurcation"
@@ -604,6 +627,7 @@ class BifurcationDiagram(_Result):
     window: WindowOptions
     message: str = ""
     physical: dict | None = None
+    computed: np.ndarray | None = None
 
     def __len__(self) -> int:
         return int(self.values.shape[0])
@@ -631,7 +655,7 @@ class BifurcationDiagram(_Result):
         return [_model_line(self.model), _window_line(self.window),
                 f"{len(self)} values of {self.parameter} in {_range(self.values)}"
                 + (", with Lyapunov exponents" if self.lyapunov is not None else ""),
-                f"periods: {_periods(self.period)}", self.message[:160]]
+                f"periods: {_periods(self.period)}", self.message[:160]] + _incomplete_line(self.computed, "values")
 
 
 @dataclass(frozen=True, repr=False)
@@ -667,7 +691,7 @@ class Attractor(_Result):
 
 
 @dataclass(frozen=True, repr=False)
-class BasinsOfAttraction(_Result):
+class BasinsOfAttraction(_Incomplete, _Result):
     """Which attractor each initial state (u0, u') on the section reaches.
 
     Attributes
@@ -682,6 +706,11 @@ class BasinsOfAttraction(_Result):
         n per grid point, 0 where not periodic.
     types : ndarray of MotionType or None, same shape
     window : WindowOptions
+    computed : ndarray of bool, same shape, or None
+        Which grid points were computed; None when all were. Basins read from an interrupted
+        store have ``labels`` and ``period`` masked where never computed (``types`` None), the
+        attractors found among the computed points and their ``fraction`` shares of the computed
+        points only; ``complete`` is False.
     """
 
     _plotter = "plot_basins"
@@ -695,16 +724,20 @@ class BasinsOfAttraction(_Result):
     period: np.ndarray
     types: np.ndarray
     window: WindowOptions
+    computed: np.ndarray | None = None
 
     def _summary(self) -> list[str]:
         lines = [_model_line(self.model), _window_line(self.window),
                  f"{self.u0.size} x {self.v0.size} grid, u0 in {_range(self.u0)}, v0 in {_range(self.v0)}: "
                  f"{len(self.attractors)} attractor(s)"]
+        lines += _incomplete_line(self.computed, "grid points")
+        if not self.complete:
+            lines[-1] += "; the shares are of the computed points"
         return lines + [a._summary()[0] for a in self.attractors[:5]] + (["..."] if len(self.attractors) > 5 else [])
 
 
 @dataclass(frozen=True, repr=False)
-class ParameterMap(_Result):
+class ParameterMap(_Incomplete, _Result):
     """Period, motion type and largest Lyapunov exponent over a grid of two parameters.
 
     Attributes
@@ -726,6 +759,10 @@ class ParameterMap(_Result):
     u0, v0 : float
         Initial state of every point (on the section).
     window : WindowOptions
+    computed : ndarray of bool, shape (n1, n2), or None
+        Which grid points were computed; None when all were. A map read from an interrupted
+        store has ``period`` masked where never computed, NaN in the float arrays, None in
+        ``types`` and ``status``; ``complete`` is False.
     """
 
     _plotter = "plot_map"
@@ -744,9 +781,10 @@ class ParameterMap(_Result):
     u0: float
     v0: float
     window: WindowOptions
+    computed: np.ndarray | None = None
 
     def _summary(self) -> list[str]:
         (a, b), (av, bv) = self.parameters, self.values
         return [_model_line(self.model), _window_line(self.window),
                 f"{av.size} x {bv.size} grid: {a} in {_range(av)}, {b} in {_range(bv)}",
-                f"periods: {_periods(self.period)}"[:200]]
+                f"periods: {_periods(self.period)}"[:200]] + _incomplete_line(self.computed, "grid points")

@@ -128,15 +128,32 @@ def basins_of_attraction(model, u_range=(-3.0, 3.0), v_range=(-1.5, 1.5), points
     return basins_from_grid(ds, model, window, match_tol)
 
 
-def basins_from_grid(ds, model, window, match_tol: float = 1e-3) -> BasinsOfAttraction:
-    """The basins of a grid dataset over (u0, v0) (a store of :func:`basins_of_attraction`)."""
+def basins_from_grid(ds, model, window, match_tol: float = 1e-3, computed=None) -> BasinsOfAttraction:
+    """The basins of a grid dataset over (u0, v0) (a store of :func:`basins_of_attraction`).
+
+    ``computed`` (bool over the grid, for a store read before it was finished): the attractors
+    are those of the computed points, their shares of the computed points; ``labels`` and
+    ``period`` are masked elsewhere and ``types`` None.
+    """
     us, vs = ds["u0"].values, ds["v0"].values
     N = us.size * vs.size
     P = np.stack([ds["poincare_u"].values, ds["poincare_v"].values], axis=-1).reshape(N, window.periods, 2)
-    labels, attractors = identify_attractors(
-        ds["period"].values.ravel().astype(np.int64), ds["type"].values.ravel().astype(np.int64),
-        ds["status"].values.ravel().astype(np.int64), P, ds["u_min"].values.ravel(), ds["u_max"].values.ravel(),
-        match_tol=match_tol)
-    return BasinsOfAttraction(model=model, u0=us, v0=vs, labels=labels.reshape(us.size, vs.size),
-                              attractors=attractors, period=ds["period"].values.astype(np.int64),
-                              types=types_from_codes(ds["type"].values), window=window)
+    keep = np.ones(N, dtype=bool) if computed is None else np.asarray(computed, dtype=bool).ravel()
+    lab, attractors = identify_attractors(
+        ds["period"].values.ravel().astype(np.int64)[keep], ds["type"].values.ravel().astype(np.int64)[keep],
+        ds["status"].values.ravel().astype(np.int64)[keep], P[keep], ds["u_min"].values.ravel()[keep],
+        ds["u_max"].values.ravel()[keep], match_tol=match_tol)
+    labels = np.full(N, -1, dtype=np.int64)
+    labels[keep] = lab
+    labels = labels.reshape(us.size, vs.size)
+    period = ds["period"].values.astype(np.int64)
+    types = types_from_codes(ds["type"].values)
+    if keep.all():
+        computed = None
+    else:
+        computed = keep.reshape(us.size, vs.size)
+        labels = np.ma.masked_array(labels, mask=~computed)
+        period = np.ma.masked_array(period, mask=~computed)
+        types[~computed] = None
+    return BasinsOfAttraction(model=model, u0=us, v0=vs, labels=labels, attractors=attractors, period=period,
+                              types=types, window=window, computed=computed)

@@ -81,18 +81,31 @@ def parameter_map(model, x, y, *, u0: float = 0.0, v0: float = 0.0, window: Wind
     return map_from_grid(ds, model, window, (xn, yn), float(y0[0]), float(y0[1]))
 
 
-def map_from_grid(ds, model, window, parameters, u0: float, v0: float) -> ParameterMap:
-    """The parameter map of a grid dataset over two parameters (a store of :func:`parameter_map`)."""
+def map_from_grid(ds, model, window, parameters, u0: float, v0: float, computed=None) -> ParameterMap:
+    """The parameter map of a grid dataset over two parameters (a store of :func:`parameter_map`).
+
+    ``computed`` (bool over the grid, for a store read before it was finished): ``period`` is
+    masked elsewhere, ``types`` and ``status`` None (the float arrays hold NaN there).
+    """
     xn, yn = parameters
     xv, yv = ds[xn].values, ds[yn].values
     lyapunov = "lyapunov" in ds
     lam = ds["lyapunov"].values[..., 0] if lyapunov else None
     lam_err = ds["lyapunov_error"].values[..., 0] if lyapunov else None
     status = np.array(statuses_from_codes(ds["status"].values), dtype=object).reshape(ds["status"].shape)
+    period = ds["period"].values.astype(np.int64)
+    types = types_from_codes(ds["type"].values)
+    if computed is not None and np.all(computed):
+        computed = None
+    if computed is not None:
+        computed = np.asarray(computed, dtype=bool)
+        period = np.ma.masked_array(period, mask=~computed)
+        types[~computed] = None
+        status[~computed] = None
     return ParameterMap(
-        model=model, parameters=(xn, yn), values=(xv, yv), period=ds["period"].values.astype(np.int64),
-        types=types_from_codes(ds["type"].values), u_max=ds["u_max"].values, u_min=ds["u_min"].values,
-        lyapunov=lam, lyapunov_error=lam_err, status=status, u0=u0, v0=v0, window=window)
+        model=model, parameters=(xn, yn), values=(xv, yv), period=period, types=types, u_max=ds["u_max"].values,
+        u_min=ds["u_min"].values, lyapunov=lam, lyapunov_error=lam_err, status=status, u0=u0, v0=v0, window=window,
+        computed=computed)
 
 
 @dataclass(frozen=True)

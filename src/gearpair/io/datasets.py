@@ -40,16 +40,37 @@ from ..options import FIELDS, WindowOptions
 from ..results import (Attractor, BasinsOfAttraction, BifurcationDiagram, Branch, Crossings, LyapunovExponents,
                        ParameterMap, PeriodicOrbit, ResponseDiagram, SpecialPoint, SteadyState, Trajectory)
 
-__all__ = ["to_dataset", "from_dataset", "to_dataframe", "open", "RESULT_ATTR"]
+__all__ = ["to_dataset", "from_dataset", "to_dataframe", "open", "RESULT_ATTR", "IncompleteResult"]
 
 RESULT_ATTR = "gearpair_result"
 _FLAGS = {"type": TYPE_ATTRS, "status": STATUS_ATTRS, "period": PERIOD_ATTRS}
+
+
+class IncompleteResult(UserWarning):
+    """A result read from a store that was not finished: what was never computed is missing."""
 
 
 def _xr():
     import xarray as xr
 
     return xr
+
+
+def _computed_var(result, dims):
+    """The ``computed`` variable of an incomplete result (none for a complete one)."""
+    if result.complete:
+        return {}
+    return {"computed": (dims, np.asarray(result.computed, dtype=np.int8))}
+
+
+def _computed(ds):
+    """The computed mask a Dataset carries (None: all computed)."""
+    return ds["computed"].values.astype(bool) if "computed" in ds else None
+
+
+def _filled(a, fill):
+    """An int array that may be masked (values never computed), as plain numbers for a file."""
+    return np.ma.filled(a, fill) if np.ma.isMaskedArray(a) else np.asarray(a)
 
 
 def _physical_vars(physical, dim):
@@ -336,33 +357,46 @@ def _bifurcation(d: BifurcationDiagram):
     p = d.parameter
     data = {
         "poincare_u": ((p, "section"), d.poincare[:, :, 0]), "poincare_v": ((p, "section"), d.poincare[:, :, 1]),
-        "period": (p, d.period.astype(np.int32), PERIOD_ATTRS), "type": (p, type_codes(d.types), TYPE_ATTRS),
+        "period": (p, _filled(d.period, 0).astype(np.int32), PERIOD_ATTRS),
+        "type": (p, type_codes(d.types), TYPE_ATTRS),
         "u_max": (p, d.u_max), "u_min": (p, d.u_min), "deviation": (p, d.deviation),
         "final_u": (p, d.final_states[:, 0]), "final_v": (p, d.final_states[:, 1]),
-        "status": (p, status_codes(d.status), STATUS_ATTRS)}
+        "status": (p, status_codes([Status.SUCCESS if s is None else s for s in d.status]), STATUS_ATTRS)}
+    data |= _computed_var(d, p)
     if d.lyapunov is not None:
         data["lyapunov"] = ((p, "exponent"), d.lyapunov)
         data["lyapunov_error"] = ((p, "exponent"), d.lyapunov_error)
     data |= _physical_vars(d.physical, p)
     coords = {p: (p, d.values)} | _order_coord(d.physical)
-    attrs = {"parameter": p, "u0": d.u0, "v0": d.v0, "first_transient": d.first_transient, "message": d.message}
+    attrs = {"parameter": p, "u0": d.u0, "v0": d.v0, "first_transient": d.first_transient, "message": d.message,
+             "complete": int(d.complete)}
     return describe(xr.Dataset(data, coords=coords), d.model, d.window, **attrs)
 
 
-def _bifurcation_from(ds) -> BifurcationDiagram:
+def _bifurcation_from(ds, computed=None) -> BifurcationDiagram:
     a = ds.attrs
     p = str(a["parameter"])
     lyap = "lyapunov" in ds
+    computed = _computed(ds) if computed is None else computed
+    period = ds["period"].values.astype(int)
+    types = tuple(types_from_codes(ds["type"].values))
+    status = statuses_from_codes(ds["status"].values)
+    if computed is not None and computed.all():
+        computed = None
+    if computed is not None:  # never computed: missing, not "not periodic"
+        period = np.ma.masked_array(period, mask=~computed)
+        types = tuple(t if c else None for t, c in zip(types, computed))
+        status = tuple(s if c else None for s, c in zip(status, computed))
     return BifurcationDiagram(
         model=_model_from(a), parameter=p, values=ds[p].values,
         poincare=np.stack([ds["poincare_u"].values, ds["poincare_v"].values], -1),
-        period=ds["period"].values.astype(int), types=tuple(types_from_codes(ds["type"].values)),
+        period=period, types=types,
         u_max=ds["u_max"].values, u_min=ds["u_min"].values, deviation=ds["deviation"].values,
         final_states=np.stack([ds["final_u"].values, ds["final_v"].values], -1),
-        status=statuses_from_codes(ds["status"].values), lyapunov=ds["lyapunov"].values if lyap else None,
+        status=status, lyapunov=ds["lyapunov"].values if lyap else None,
         lyapunov_error=ds["lyapunov_error"].values if lyap else None, u0=_float(a, "u0"), v0=_float(a, "v0"),
         first_transient=_int(a, "first_transient"), window=_window_from(a), message=str(a.get("message", "")),
-        physical=_physical_from(ds))
+        physical=_physical_from(ds), computed=computed)
 
 
 def _lyapunov(r: LyapunovExponents):
@@ -396,8 +430,8 @@ def _basins(b: BasinsOfAttraction):
     for i, a in enumerate(b.attractors):
         points[i, :a.points.shape[0]] = a.points
     data = {
-        "label": (("u0", "v0"), b.labels.astype(np.int32)),
-        "period": (("u0", "v0"), b.period.astype(np.int32), PERIOD_ATTRS),
+        "label": (("u0", "v0"), _filled(b.labels, -1).astype(np.int32)),
+        "period": (("u0", "v0"), _filled(b.period, 0).astype(np.int32), PERIOD_ATTRS),
         "type": (("u0", "v0"), type_codes(b.types), TYPE_ATTRS),
         "attractor_label": ("attractor", np.array([a.label for a in b.attractors], dtype=np.int32)),
         "attractor_period": ("attractor", np.array([a.period or 0 for a in b.attractors], dtype=np.int32),
@@ -409,8 +443,9 @@ def _basins(b: BasinsOfAttraction):
         "attractor_points": (("attractor", "point", "state"), points,
                              {"units": "1", "long_name": "Poincaré points (u, u') of the attractor, NaN-padded"}),
     }
+    data |= _computed_var(b, ("u0", "v0"))
     coords = {"u0": ("u0", b.u0), "v0": ("v0", b.v0), "state": ("state", np.array(["u", "v"]))}
-    return describe(xr.Dataset(data, coords=coords), b.model, b.window)
+    return describe(xr.Dataset(data, coords=coords), b.model, b.window, complete=int(b.complete))
 
 
 def _basins_from(ds) -> BasinsOfAttraction:
@@ -424,24 +459,31 @@ def _basins_from(ds) -> BasinsOfAttraction:
             type=type_from_code(ds["attractor_type"].values[i]), points=pts,
             fraction=float(ds["attractor_fraction"].values[i]), u_max=float(ds["attractor_u_max"].values[i]),
             u_min=float(ds["attractor_u_min"].values[i])))
-    return BasinsOfAttraction(model=_model_from(a), u0=ds["u0"].values, v0=ds["v0"].values,
-                              labels=ds["label"].values.astype(int), attractors=tuple(attractors),
-                              period=ds["period"].values.astype(int), types=types_from_codes(ds["type"].values),
-                              window=_window_from(a))
+    labels, period, types = ds["label"].values.astype(int), ds["period"].values.astype(int), \
+        types_from_codes(ds["type"].values)
+    computed = _computed(ds)
+    if computed is not None:
+        labels, period = np.ma.masked_array(labels, mask=~computed), np.ma.masked_array(period, mask=~computed)
+        types[~computed] = None
+    return BasinsOfAttraction(model=_model_from(a), u0=ds["u0"].values, v0=ds["v0"].values, labels=labels,
+                              attractors=tuple(attractors), period=period, types=types, window=_window_from(a),
+                              computed=computed)
 
 
 def _map(m: ParameterMap):
     xr = _xr()
     (a, b), (av, bv) = m.parameters, m.values
     dims = (a, b)
-    data = {"period": (dims, m.period.astype(np.int32), PERIOD_ATTRS), "type": (dims, type_codes(m.types), TYPE_ATTRS),
-            "u_max": (dims, m.u_max), "u_min": (dims, m.u_min),
-            "status": (dims, np.vectorize(lambda s: s.code, otypes=[np.int8])(m.status), STATUS_ATTRS)}
+    data = {"period": (dims, _filled(m.period, 0).astype(np.int32), PERIOD_ATTRS),
+            "type": (dims, type_codes(m.types), TYPE_ATTRS), "u_max": (dims, m.u_max), "u_min": (dims, m.u_min),
+            "status": (dims, np.vectorize(lambda s: 0 if s is None else s.code, otypes=[np.int8])(m.status),
+                       STATUS_ATTRS)}
+    data |= _computed_var(m, dims)
     if m.lyapunov is not None:
         data["lyapunov"] = (dims, m.lyapunov, {"long_name": "largest Lyapunov exponent lambda1 per unit time"})
         data["lyapunov_error"] = (dims, m.lyapunov_error)
     return describe(xr.Dataset(data, coords={a: (a, av), b: (b, bv)}), m.model, m.window,
-                    parameters=" ".join(m.parameters), u0=float(m.u0), v0=float(m.v0))
+                    parameters=" ".join(m.parameters), u0=float(m.u0), v0=float(m.v0), complete=int(m.complete))
 
 
 def _map_from(ds) -> ParameterMap:
@@ -449,8 +491,13 @@ def _map_from(ds) -> ParameterMap:
     names = tuple(str(a["parameters"]).split())
     lyap = "lyapunov" in ds
     status = np.array(statuses_from_codes(ds["status"].values), dtype=object).reshape(ds["status"].shape)
+    period, types, computed = ds["period"].values.astype(int), types_from_codes(ds["type"].values), _computed(ds)
+    if computed is not None:
+        period = np.ma.masked_array(period, mask=~computed)
+        types[~computed] = None
+        status[~computed] = None
     return ParameterMap(model=_model_from(a), parameters=names, values=tuple(ds[n].values for n in names),
-                        period=ds["period"].values.astype(int), types=types_from_codes(ds["type"].values),
+                        period=period, types=types, computed=computed,
                         u_max=ds["u_max"].values, u_min=ds["u_min"].values,
                         lyapunov=ds["lyapunov"].values if lyap else None,
                         lyapunov_error=ds["lyapunov_error"].values if lyap else None, status=status,
@@ -504,45 +551,123 @@ def to_dataframe(result):
     return ds[[n for n, v in ds.data_vars.items() if v.dims == (dim,)]].to_dataframe()
 
 
-def open(path):  # noqa: A001 - gearpair.open reads a file as builtins.open would, into a result
+def open(path, *, verify: bool = True):  # noqa: A001 - gearpair.open reads a file as builtins.open would
     """Read a NetCDF file or Zarr store that gearpair wrote into its result type.
+
+    A resumable store (of ``basins``, ``map``, ``bifurcation``) is checked first as ``--resume``
+    checks it (:func:`gearpair.stores.verify_store`): its metadata against the digests taken when
+    it was created (an edited model, a scaled coordinate, a changed dtype), the done flags and each
+    done unit's digests. A store that was never finished opens as an incomplete result
+    (``complete`` False, ``computed`` saying which values were; the others missing: masked, NaN,
+    None; basins' attractor shares of the computed points only), with an
+    :class:`IncompleteResult` warning that says so.
 
     Parameters
     ----------
     path : str or Path
         A ``.nc`` file or ``.zarr`` store written by the command line (``--out``) or by
         ``result.to_xarray().to_netcdf(...)``.
+    verify : bool
+        Check a store before reading it (default). False reads it as it is: nothing checked,
+        but what was never computed still missing.
 
     Returns
     -------
     Trajectory, ResponseDiagram, BifurcationDiagram, LyapunovExponents, BasinsOfAttraction,
     ParameterMap, PeriodicOrbit, SteadyState or Branch
+
+    Raises
+    ------
+    FileNotFoundError
+        Nothing is at ``path``.
+    ValueError
+        ``path`` is not a file or store gearpair wrote (a plain folder, another program's file).
+    gearpair.stores.StoreError
+        The store is damaged or was changed since it was written, naming the attribute, array or
+        unit (``verify=False`` reads it anyway).
     """
+    from ..output import is_gearpair_store
+    from ..stores import verify_store
+
     xr = _xr()
     path = Path(path)
+    expected = "expected a .nc file or a .zarr store written by gearpair"
     if not path.exists():
         raise FileNotFoundError(f"{path} does not exist")
-    if path.suffix.lower() == ".zarr" or path.is_dir():
-        with xr.open_zarr(path) as ds:
-            ds = ds.load()
-        if "chunk_done" in ds:
+    check = None
+    store = path.is_dir() and is_gearpair_store(path)
+    if path.is_dir():
+        if not any((path / meta).is_file() for meta in (".zgroup", ".zattrs", "zarr.json")):
+            raise ValueError(f"{path} is a folder without Zarr metadata: {expected}")
+        if store and verify:
+            check = verify_store(path)
+        try:
+            # The files as they are, not the consolidated copy: what was verified is what is read.
+            with xr.open_zarr(path, consolidated=False) as ds:
+                ds = ds.load()
+        except Exception as exc:  # noqa: BLE001 - zarr and xarray raise many kinds
+            raise ValueError(f"{path} cannot be read as a Zarr store ({type(exc).__name__}: "
+                             f"{' '.join(str(exc).split())[:120]}): {expected}") from None
+    else:
+        if path.suffix.lower() == ".zarr":
+            raise ValueError(f"{path} is a file, not a Zarr store: {expected}")
+        try:
+            with xr.open_dataset(path, engine="scipy") as ds:
+                ds = ds.load()
+        except Exception as exc:  # noqa: BLE001
+            raise ValueError(f"{path} cannot be read as a NetCDF-3 file ({type(exc).__name__}: "
+                             f"{' '.join(str(exc).split())[:120]}): {expected}") from None
+    if ds.attrs.get(RESULT_ATTR) not in _FROM and not store and "chunk_done" not in ds:
+        raise ValueError(f"{path} was not written by gearpair (its attribute {RESULT_ATTR!r} is "
+                         f"{ds.attrs.get(RESULT_ATTR)!r}): {expected}")
+    if not store:
+        if "chunk_done" in ds:  # a grid job written as NetCDF at its end: complete
             return _grid_store(ds)
         return from_dataset(ds)
-    with xr.open_dataset(path, engine="scipy") as ds:
-        ds = ds.load()
-    if "chunk_done" in ds:
-        return _grid_store(ds)
-    return from_dataset(ds)
+    return _open_store(path, ds, check)
 
 
-def _grid_store(ds):
+def _open_store(path, ds, check):
+    """A resumable store's result: what its verified done flags say was computed, the rest missing."""
+    import warnings
+
+    from ..output import lock_holder
+
+    grid = "chunk_done" in ds
+    name = "chunk_done" if grid else "done"
+    done = check.done if check is not None else ds[name].values == 1
+    if grid:
+        rows = int(ds.attrs.get("rows_per_chunk", 1))
+        first = ds["period"].dims[0]
+        along = np.repeat(done, rows)[:ds.sizes[first]]
+        computed = np.broadcast_to(along[:, None], ds["period"].shape).copy()
+    else:
+        first = str(ds.attrs["parameter"])
+        computed = done.copy()
+    if not computed.all():
+        along = computed[:, 0] if grid else computed
+        for var in ds.data_vars.values():  # data without a verified flag (a unit cut short) is missing too
+            if var.dims[:1] == (first,) and np.issubdtype(var.dtype, np.floating):
+                var.values[~along] = np.nan
+        holder = lock_holder(path)
+        writing = f"; it is being written by pid {holder['pid']} on host {holder['host']}" if holder else ""
+        unit = "chunks" if grid else "values"
+        shares = ("; the attractor shares are of the computed points" if ds.attrs.get(RESULT_ATTR) ==
+                  "BasinsOfAttraction" else "")
+        warnings.warn(f"{path} is incomplete: {int(done.sum())} of {done.size} {unit} were computed{writing}; the "
+                      f"others are missing (masked, NaN, None){shares}", IncompleteResult, stacklevel=3)
+    if grid:
+        return _grid_store(ds, None if computed.all() else computed)
+    return _bifurcation_from(ds, computed)
+
+
+def _grid_store(ds, computed=None):
     """A basins or map store (the grid kernel's variables, :mod:`gearpair.dynamics.grid`) as its result."""
     from ..dynamics.basins import basins_from_grid
     from ..dynamics.maps import map_from_grid
 
     a = ds.attrs
     if a.get(RESULT_ATTR) == "BasinsOfAttraction":
-        return basins_from_grid(ds, _model_from(a), _window_from(a))
+        return basins_from_grid(ds, _model_from(a), _window_from(a), computed=computed)
     return map_from_grid(ds, _model_from(a), _window_from(a), tuple(str(a["parameters"]).split()), _float(a, "u0"),
-                         _float(a, "v0"))
-
+                         _float(a, "v0"), computed=computed)
