@@ -19,11 +19,20 @@ from gearpair.cli import main
 SHORT = dict(transient=20, periods=8)
 
 
+def _needs_units(var) -> bool:
+    # CF: numbers carry units; strings and flag variables (codes with flag_meanings) need none.
+    return var.dtype.kind not in "US" and "flag_values" not in var.attrs
+
+
 def _cf(ds):
     assert ds.attrs["Conventions"] == "CF-1.10" and ds.attrs["gearpair_version"] == gearpair.__version__
     assert "history" in ds.attrs and "model_json" in ds.attrs
-    missing = [n for n, v in ds.variables.items() if not ("units" in v.attrs and "long_name" in v.attrs)]
+    missing = [n for n, v in ds.variables.items()
+               if "long_name" not in v.attrs or (_needs_units(v) and "units" not in v.attrs)]
     assert missing == []
+    # The encoder invents neither: a long_name that is only the variable's name spelled out
+    # would be the old fallback ("1", name) that made this check pass whatever was written.
+    assert [n for n, v in ds.variables.items() if v.attrs["long_name"] == n.replace("_", " ")] == []
     assert not set(ds.attrs) & set(ds.coords), "a global attribute is named like a coordinate"
 
 
@@ -105,3 +114,17 @@ def test_reprs_are_a_few_lines_with_an_html_form(trajectory):
     text = repr(trajectory)
     assert len(text.splitlines()) < 10 and len(text) < 600
     assert trajectory._repr_html_().startswith("<div>")
+
+
+def test_the_encoder_refuses_a_variable_without_units_or_long_name():
+    # What makes the CF check above able to fail: a variable the encoding does not know and that
+    # brings no units of its own is an error, not ("1", its name).
+    from gearpair.encoding import describe
+
+    with pytest.raises(ValueError, match="variable 'new_quantity' has no units"):
+        describe(xr.Dataset({"new_quantity": ("x", np.zeros(2))}))
+    with pytest.raises(ValueError, match="variable 'new_quantity' has no long_name"):
+        describe(xr.Dataset({"new_quantity": ("x", np.zeros(2), {"units": "m"})}))
+    ds = describe(xr.Dataset({"new_quantity": ("x", np.zeros(2), {"units": "m", "long_name": "a length"}),
+                              "u_max": ("x", np.zeros(2))}))
+    assert ds["new_quantity"].attrs["units"] == "m" and ds["u_max"].attrs["long_name"] == "largest u over the window"

@@ -287,7 +287,14 @@ VARIABLES = {
     "crossings": ("1", "crossings of u = +-1 over the orbit's n periods"),
     "label": ("1", "attractor reached (index into the attractor variables; -1 failed)"),
     "attractor": ("1", "index of the attractor"),
+    "state": (None, "component of the state on the section: u or u'"),
     "fraction": ("1", "share of the grid attracted"),
+    "attractor_label": ("1", "label of the attractor in the basin map"),
+    "attractor_period": ("1", "period n of the attractor, 0 if not periodic"),
+    "attractor_fraction": ("1", "share of the (computed) grid attracted"),
+    "attractor_u_max": ("1", "median largest u over the windows reaching the attractor"),
+    "attractor_u_min": ("1", "median smallest u over the windows reaching the attractor"),
+    "dot_period": ("1", "period n of a direct integration (seeding run), 0 if not periodic"),
     "chunk": ("1", "index of a chunk of grid rows"),
     "chunk_done": ("1", "1 when the chunk is stored and verified"),
     "chunk_digest": ("1", "blake2b-64 of each variable's rows of the chunk"),
@@ -316,14 +323,24 @@ def set_command_line(text: str | None) -> None:
 
 def describe(ds, model=None, window=None, **attrs):
     """``ds`` made CF-1.10: ``units`` and ``long_name`` on every variable and coordinate that lacks
-    them (from :data:`VARIABLES`), and the global attributes ``Conventions``, ``gearpair_version``,
+    them (from :data:`VARIABLES`; none is invented: a variable with neither an entry nor its own
+    attributes is an internal error, so that a new variable cannot be written without its unit;
+    strings and flag variables need no units), and the global attributes ``Conventions``, ``gearpair_version``,
     ``history`` (the command line that made it, or the Python API), the model's parameters
     (:func:`model_attributes`), the window settings and ``attrs``. Returns ``ds`` (changed in place)."""
     from . import __version__
 
     for name, var in ds.variables.items():
-        units, meaning = VARIABLES.get(name, ("1", name.replace("_", " ")))
-        var.attrs.setdefault("units", units)
+        units, meaning = VARIABLES.get(name, (None, None))
+        # Numbers need units (CF); strings and flag variables (codes with flag_meanings) do not.
+        if units is None and var.dtype.kind not in "US" and "flag_values" not in var.attrs and "units" not in var.attrs:
+            raise ValueError(f"internal error: variable {name!r} has no units: give it an entry in "
+                             "gearpair.encoding.VARIABLES or its own units attribute")
+        if meaning is None and "long_name" not in var.attrs:
+            raise ValueError(f"internal error: variable {name!r} has no long_name: give it an entry in "
+                             "gearpair.encoding.VARIABLES or its own long_name attribute")
+        if units is not None:
+            var.attrs.setdefault("units", units)
         var.attrs.setdefault("long_name", meaning)
     command = _COMMAND_LINE[0] or "gearpair (Python API)"
     top = {"Conventions": CONVENTIONS, "gearpair_version": __version__, "source": f"gearpair {__version__}",

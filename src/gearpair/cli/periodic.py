@@ -193,8 +193,11 @@ def run_response(args) -> int:
         print(f"gearpair: no periodic branch found for {parameter} in [{min(start, stop):g}, {max(start, stop):g}]"
               f" ({diagram.message}); nothing was written", file=sys.stderr)
         return 1
-    if diagram.message.startswith("interrupted"):
-        print(f"gearpair: {diagram.message}", file=sys.stderr)
+    interrupted = diagram.message.startswith("interrupted")
+    if interrupted:
+        # The output rule: a file goes under its final name only when complete (the branches are shown).
+        print(f"gearpair: {diagram.message}; nothing was written: an interrupted search is incomplete",
+              file=sys.stderr)
         status = 130
     elif diagram.budget:
         # a budget that cut the search short is said in the text output too, whatever the format
@@ -217,7 +220,10 @@ def run_response(args) -> int:
     from ..physical import with_physical
 
     diagram = with_physical(diagram)
-    outputs.finish(write=lambda path: files.write_response(diagram, path), plot=plot, waterfall=waterfall)
+    if interrupted:
+        outputs.outputs.discard()
+    else:
+        outputs.finish(write=lambda path: files.write_response(diagram, path), plot=plot, waterfall=waterfall)
     if args.json:
         document = response_document(diagram)
         if others:
@@ -242,7 +248,8 @@ def run_response(args) -> int:
                       f"{1e6 * np.nanmax(p['dte_rms_m']):.4g} µm")
         if diagram.message:
             print(diagram.message)
-        print("\n".join(outputs.written()))
+        if not interrupted:
+            print("\n".join(outputs.written()))
     return status
 
 
