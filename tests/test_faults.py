@@ -1,23 +1,31 @@
-"""Faults a long run must survive: a stop asked for, a killed process, damaged stores, lost workers.
+"""Faults a long run must survive: a stop asked for, a killed process, damaged stores, lost workers,
+two runs at once, a store edited by hand, foreign files under --overwrite.
 
 Every resumed run is compared with an uninterrupted one, bitwise: a chunk's result depends on
 its points only, so a store finished after any interruption must equal the store of a run that
-never stopped.
+never stopped; and a store read before it was finished must hold those same bits where it says
+it computed, and nothing elsewhere.
 """
 
 import json
 import os
+import shutil
 import signal
+import socket
 import subprocess
 import sys
 import time
+import warnings
 
 import numpy as np
 import pytest
 import xarray as xr
 import zarr
 
+import gearpair
 from gearpair.cli import main
+from gearpair.io.datasets import IncompleteResult
+from gearpair.stores import StoreError
 
 CLI = [sys.executable, "-m", "gearpair"]
 # Long enough per unit (0.1-0.5 s) that a stop lands mid-run, short enough for the suite.
@@ -105,22 +113,28 @@ def _finished_grid(tmp_path, reference):
     return shutil.copytree(reference["grid_path"], tmp_path / "grid.zarr")
 
 
-@pytest.mark.parametrize("damage", ["delete", "truncate", "alter"])
-def test_a_damaged_chunk_is_found_and_computed_again(tmp_path, reference, capsys, damage):
+@pytest.mark.parametrize("damage", ["delete", "truncate", "alter", "flag"])
+def test_a_damaged_chunk_is_refused_by_open_and_computed_again_by_resume(tmp_path, reference, capsys, damage):
     store = _finished_grid(tmp_path, reference)
     chunk = store / "period" / "1.0"  # Zarr format 2: chunk (1, 0) of rows x columns
     if damage == "delete":
         chunk.unlink()  # read back as fill values: a phantom "not periodic" attractor before
     elif damage == "truncate":
         chunk.write_bytes(chunk.read_bytes()[:5])
-    else:  # the same size, other numbers: only the digest can tell
+    elif damage == "alter":  # the same size, other numbers: only the digest can tell
         data = bytearray(chunk.read_bytes())
         data[-1] ^= 0xFF
         chunk.write_bytes(bytes(data))
+    else:  # the done flag's own chunk: "error during blosc decompression: -1" before
+        (store / "chunk_done" / "1").write_bytes(b"\x00garbage")
+    name = "chunk_done" if damage == "flag" else "period"
+    with pytest.raises(StoreError, match=f"chunk 1 does not match its digest .*'{name}'"):
+        gearpair.open(store)
     assert main(GRID + ["--out", str(store), "--resume"]) == 0
     err = capsys.readouterr().err
     assert "chunk 1 did not verify" in err and "computed again" in err, err
     xr.testing.assert_identical(_load(store), reference["grid"])
+    assert gearpair.open(store).complete
 
 
 def test_a_store_with_an_array_gone_is_refused_naming_it(tmp_path, reference, capsys):
@@ -142,6 +156,269 @@ def test_resume_of_a_missing_store_and_of_a_user_folder_are_refused(tmp_path, ca
         assert main(GRID + ["--out", str(mine)] + extra) == 2
         assert capsys.readouterr().err.count("\n") == 1
     assert (mine / "notes.txt").read_text() == "my data" and sorted(p.name for p in mine.iterdir()) == ["notes.txt"]
+
+
+# --------------------------------------------------------------------------- read before finished
+
+
+def _open_incomplete(store):
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        result = gearpair.open(store)
+    said = [str(w.message) for w in seen if issubclass(w.category, IncompleteResult)]
+    assert len(said) == 1 and "is incomplete" in said[0], said
+    return result
+
+
+@pytest.mark.parametrize("units", [1, 4])
+def test_a_killed_grid_opens_as_an_incomplete_result_never_a_wrong_one(tmp_path, reference, units):
+    # SIGKILL once `units` chunks are flagged (a later one may be half written: data, no flag).
+    # Read as it is, the store is a result that says it is incomplete; where it says it computed,
+    # it holds the uninterrupted run's bits; elsewhere nothing (masked, NaN, None), not period 0.
+    store = tmp_path / "grid.zarr"
+    code, _ = _stop_after(GRID + ["--out", str(store)], store, "chunk_done", units, signal.SIGKILL)
+    assert code == -signal.SIGKILL
+    flags = zarr.open_group(str(store), mode="r")["chunk_done"][:].astype(bool)
+    basins = _open_incomplete(store)
+    assert not basins.complete and units <= flags.sum() < flags.size
+    rows = int(reference["grid"].attrs["rows_per_chunk"])
+    np.testing.assert_array_equal(basins.computed, np.repeat(flags, rows)[:, None] & np.ones((1, 6), bool))
+    ref = reference["grid"]
+    done = basins.computed
+    np.testing.assert_array_equal(np.ma.getdata(basins.period)[done], ref["period"].values[done])
+    assert np.ma.getmaskarray(basins.period).tolist() == (~done).tolist()
+    assert np.ma.getmaskarray(basins.labels).tolist() == (~done).tolist()
+    assert all(t is None for t in basins.types[~done])
+    full = gearpair.open(reference["grid_path"])
+    found = {(a.period, a.type) for a in full.attractors}
+    assert {(a.period, a.type) for a in basins.attractors} <= found
+    assert sum(a.fraction for a in basins.attractors) == pytest.approx(1.0)  # shares of the computed points
+    assert "incomplete" in repr(basins)
+
+
+def test_a_killed_sweep_opens_with_its_never_computed_values_missing(tmp_path, reference):
+    store = tmp_path / "sweep.zarr"
+    code, _ = _stop_after(SWEEP + ["--out", str(store)], store, "done", 3, signal.SIGKILL)
+    assert code == -signal.SIGKILL
+    d = _open_incomplete(store)
+    ref = reference["sweep"]
+    k = int(np.count_nonzero(d.computed))
+    assert not d.complete and 3 <= k < 20 and d.computed[:k].all() and not d.computed[k:].any()
+    np.testing.assert_array_equal(d.poincare[:k, :, 0], ref["poincare_u"].values[:k])
+    np.testing.assert_array_equal(np.ma.getdata(d.period)[:k], ref["period"].values[:k])
+    assert np.ma.getmaskarray(d.period)[k:].all() and np.isnan(d.poincare[k:]).all() and np.isnan(d.u_max[k:]).all()
+    assert all(t is None for t in d.types[k:]) and all(s is None for s in d.status[k:])
+    # Written to a file, it stays incomplete (complete = 0, the computed mask) and reads back so.
+    d.to_xarray().to_netcdf(tmp_path / "d.nc", engine="scipy")
+    with xr.open_dataset(tmp_path / "d.nc", engine="scipy") as ds:
+        assert ds.attrs["complete"] == 0 and int(ds["computed"].sum()) == k
+    back = gearpair.open(tmp_path / "d.nc")
+    assert not back.complete and np.ma.getmaskarray(back.period).tolist() == (~d.computed).tolist()
+
+
+# --------------------------------------------------------------------------- changed by hand
+
+
+def _edit_json(path, change):
+    doc = json.loads(path.read_text())
+    change(doc)
+    path.write_text(json.dumps(doc))
+
+
+def _model_edited(store):
+    def change(attrs):  # the model said to be Ω = 0.9, everywhere it is written
+        attrs["model_omega"] = 0.9
+        model = json.loads(attrs["model_json"])
+        model["omega"] = 0.9
+        attrs["model_json"] = json.dumps(model)
+    _edit_json(store / ".zattrs", change)
+    return "attribute model_"
+
+
+def _coordinate_scaled(store):
+    group = zarr.open_group(str(store), mode="r+", use_consolidated=False)
+    group["u0"][:] = 2 * group["u0"][:]
+    return "values of u0"
+
+
+def _dtype_changed(store):
+    _edit_json(store / "period" / ".zarray", lambda meta: meta.update(dtype="<f4"))
+    return "dtype of period"
+
+
+@pytest.mark.parametrize("tamper", [_model_edited, _coordinate_scaled, _dtype_changed])
+def test_metadata_changed_by_hand_is_refused_at_open_and_at_resume(tmp_path, reference, capsys, tamper):
+    store = _finished_grid(tmp_path, reference)
+    what = tamper(store)
+    files = {p: p.read_bytes() for p in store.rglob("*") if p.is_file()}
+    with pytest.raises(StoreError, match=f"not what it was created with: the {what}"):
+        gearpair.open(store)
+    capsys.readouterr()
+    assert main(GRID + ["--out", str(store), "--resume"]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and what in err and "cannot resume it" in err, err
+    assert {p: p.read_bytes() for p in store.rglob("*") if p.is_file()} == files  # nothing written
+    assert type(gearpair.open(store, verify=False)).__name__ == "BasinsOfAttraction"  # when asked
+
+
+def test_a_sweep_store_s_dtype_changed_is_refused_at_resume(tmp_path, reference, capsys):
+    store = tmp_path / "sweep.zarr"
+    short = SWEEP[:4] + ["0.227", "0.226", "--points", "2"] + SWEEP[8:] + ["--out", str(store)]
+    assert main(short) == 0
+    _edit_json(store / "period" / ".zarray", lambda meta: meta.update(dtype="<f4"))
+    capsys.readouterr()
+    assert main(short + ["--resume"]) == 1
+    assert "the dtype of period changed" in capsys.readouterr().err
+    with pytest.raises(StoreError, match="dtype of period"):
+        gearpair.open(store)
+
+
+# --------------------------------------------------------------------------- --overwrite
+
+
+def test_overwrite_refuses_a_store_holding_files_gearpair_did_not_write(tmp_path, reference, capsys):
+    # A folder whose attributes say gearpair_store, and a real store, each with a file of the
+    # user's: refused naming it, nothing deleted (before: the folder was replaced, thesis.tex gone).
+    fake = tmp_path / "fake.zarr"
+    fake.mkdir()
+    (fake / ".zattrs").write_text(json.dumps({"gearpair_store": "1"}))
+    (fake / "thesis.tex").write_text("my thesis")
+    real = _finished_grid(tmp_path, reference)
+    (real / "period" / "notes.txt").write_text("mine")
+    for store, name in ((fake, "thesis.tex"), (real, "period/notes.txt")):
+        before = sorted(p.relative_to(tmp_path) for p in store.rglob("*"))
+        capsys.readouterr()
+        assert main(GRID + ["--out", str(store), "--overwrite"]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and f"holds {name}" in err and "nothing in it is deleted" in err, err
+        assert sorted(p.relative_to(tmp_path) for p in store.rglob("*")) == before
+    assert (fake / "thesis.tex").read_text() == "my thesis"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["fake.zarr", "grid.zarr"]  # no lock, no temporary
+
+
+def test_overwrite_onto_a_plain_file_named_zarr_is_refused_early_leaving_no_temporary(tmp_path, capsys):
+    mine = tmp_path / "x.zarr"
+    mine.write_text("not a store")
+    assert main(GRID + ["--out", str(mine), "--overwrite"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "is a file, not a store gearpair wrote" in err, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["x.zarr"] and mine.read_text() == "not a store"
+
+
+def test_a_failed_commit_leaves_no_temporary_and_the_target_as_it_was(tmp_path):
+    from gearpair.output import Output
+
+    out = Output(tmp_path / "a.csv", (".csv",))
+    with out.writing() as temp:
+        temp.write_text("new")
+    (tmp_path / "a.csv").write_text("the user's, made meanwhile")
+    with pytest.raises(ValueError, match="appeared while this run was writing it"):
+        out.commit()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.csv"]
+    assert (tmp_path / "a.csv").read_text() == "the user's, made meanwhile"
+
+
+def test_an_interrupted_response_writes_nothing_under_the_final_name(tmp_path, capsys, monkeypatch):
+    # The output rule: a file is put under its final name only when complete. Before, Ctrl-C
+    # (exit 130) committed the partial CSV with complete = 1. A stop asked for after a seed is
+    # traced: the loop's third check raises, as a Ctrl-C there would.
+    import gearpair.periodic.response as response
+
+    calls = []
+    real = response.check
+
+    def ctrl_c(*args):
+        calls.append(1)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        return real(*args)
+
+    monkeypatch.setattr(response, "check", ctrl_c)
+    out = tmp_path / "r.csv"
+    code = main(["response", "--omega-range", "1.0", "1.4", "--seeds", "3", "--max-points", "2", "--out", str(out),
+                 "--plot", str(tmp_path / "r.png")])
+    captured = capsys.readouterr()
+    assert code == 130 and "nothing was written: an interrupted search is incomplete" in captured.err, captured.err
+    assert len(captured.err.strip().splitlines()) == 1 and "branch 0" in captured.out
+    assert list(tmp_path.iterdir()) == []
+
+
+# --------------------------------------------------------------------------- one writer
+
+
+def test_two_runs_writing_one_new_store_one_wins_the_other_is_refused(tmp_path, reference):
+    # The issue's case: two runs of one command, different transients, the same new --out,
+    # started together. Before: both exited 0 and the store held rows of each. Now the lock
+    # lets one write; the other exits 2 (refused before any work, like a store that exists)
+    # naming the writer.
+    store = tmp_path / "same.zarr"
+    transients = ("2500", "2400")  # 2500 is the reference run's
+    runs = [subprocess.Popen(CLI + [*GRID[:5], t, *GRID[6:], "--out", str(store)], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True) for t in transients]
+    results = [(p.pid, *p.communicate(timeout=300), p.returncode) for p in runs]
+    codes = sorted(r[3] for r in results)
+    assert codes == [0, 2], results
+    (winner,) = [r for r in results if r[3] == 0]
+    (loser,) = [r for r in results if r[3] == 2]
+    err = loser[2]
+    assert len(err.strip().splitlines()) == 1, err
+    # Refused by the lock (the usual case: both check their target together) or, when the winner
+    # finished first, because the store exists; either way never both.
+    assert (f"is in use by pid {winner[0]} on host {socket.gethostname()}" in err
+            or "exists: pass --overwrite" in err), err
+    transient = transients[results.index(winner)]
+    assert str(zarr.open_group(str(store), mode="r").attrs["transient"]) == transient
+    if transient == "2500":
+        xr.testing.assert_identical(_load(store), reference["grid"])
+    else:
+        alone = tmp_path / "alone.zarr"
+        assert main([*GRID[:5], transient, *GRID[6:], "--out", str(alone)]) == 0
+        xr.testing.assert_identical(_load(store), _load(alone))
+        shutil.rmtree(alone)
+    assert gearpair.open(store).complete
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["same.zarr"]  # no lock, no temporary
+
+
+def test_a_store_being_written_cannot_be_resumed_and_opens_as_incomplete(tmp_path, capsys):
+    store = tmp_path / "grid.zarr"
+    proc = subprocess.Popen(CLI + GRID + ["--out", str(store)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+    try:
+        deadline = time.monotonic() + 180
+        while _done(store, "chunk_done") < 1 and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.02)
+        if proc.poll() is not None:
+            pytest.fail(f"the run ended before the test could meet it: {proc.stderr.read()}")
+        assert main(GRID + ["--out", str(store), "--resume"]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and f"is in use by pid {proc.pid} on host {socket.gethostname()}" in err, err
+        with warnings.catch_warnings(record=True) as seen:
+            warnings.simplefilter("always")
+            gearpair.open(store)
+        assert any(f"being written by pid {proc.pid}" in str(w.message) for w in seen)
+    finally:
+        _, err = proc.communicate(timeout=300)
+    assert proc.returncode == 0, err
+    assert gearpair.open(store).complete
+
+
+def test_a_stale_lock_is_taken_over_and_said(tmp_path, capsys):
+    # A lock left by a run that is no longer running (killed: no clean-up) names a dead pid.
+    gone = subprocess.Popen([sys.executable, "-c", "pass"])
+    gone.wait()
+    target = tmp_path / "run.csv"
+    lock = tmp_path / ".run.csv.lock"
+    lock.write_text(json.dumps({"host": socket.gethostname(), "pid": gone.pid, "started": "2026-01-01T00:00:00Z"}))
+    argv = ["simulate", "--u0", "1.5", "--transient", "20", "--periods", "4", "--plot-periods", "4", "--out", str(target)]
+    assert main(argv) == 0
+    err = capsys.readouterr().err
+    assert f"took over the stale lock of pid {gone.pid} on host {socket.gethostname()}" in err, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.csv"]
+    # A live holder (this very test's parent, say) is never taken over: refused naming it.
+    lock.write_text(json.dumps({"host": socket.gethostname(), "pid": os.getppid()}))
+    assert main(argv[:-1] + [str(tmp_path / "run.csv"), "--overwrite"]) == 2
+    assert f"is in use by pid {os.getppid()}" in capsys.readouterr().err
+    assert lock.exists()
 
 
 # --------------------------------------------------------------------------- Dask
