@@ -206,8 +206,12 @@ def test_killed_process_resumes_to_the_uninterrupted_store(tmp_path):
     kw = dict(transient=600, periods=64, progress=False, chunk_size=4, u0=u0, v0=v0)
     axes = (("omega", np.linspace(0.2195, 0.2265, 6)), ("f0", np.linspace(0.0, 0.1, 4)))
     computed = []
-    parameter_map(preset("fig10"), *axes, executor=SerialExecutor(), store=store, resume=True,
-                  on_chunk=computed.append, **kw)
+    from gearpair.output import StaleLockWarning
+
+    # The killed run's lock names a dead process: taken over, and said.
+    with pytest.warns(StaleLockWarning, match=f"took over the stale lock of pid {proc.pid} "):
+        parameter_map(preset("fig10"), *axes, executor=SerialExecutor(), store=store, resume=True,
+                      on_chunk=computed.append, **kw)
     assert sorted(computed) == [k for k in range(6) if k not in finished]
     whole = tmp_path / "whole.zarr"
     parameter_map(preset("fig10"), *axes, executor=SerialExecutor(), store=whole, **kw)
