@@ -409,11 +409,14 @@ def test_a_stale_lock_is_taken_over_and_said(tmp_path, capsys):
     target = tmp_path / "run.csv"
     lock = tmp_path / ".run.csv.lock"
     lock.write_text(json.dumps({"host": socket.gethostname(), "pid": gone.pid, "started": "2026-01-01T00:00:00Z"}))
+    (tmp_path / ".run.0123abcd.partial.csv").write_text("t,u")  # its temporary, named as gearpair names them
+    (tmp_path / ".run.notours.partial.csv").write_text("kept")  # not a name gearpair gives
     argv = ["simulate", "--u0", "1.5", "--transient", "20", "--periods", "4", "--plot-periods", "4", "--out", str(target)]
     assert main(argv) == 0
     err = capsys.readouterr().err
     assert f"took over the stale lock of pid {gone.pid} on host {socket.gethostname()}" in err, err
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.csv"]
+    assert "removed .run.0123abcd.partial.csv, the temporary of a run that was killed" in err, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".run.notours.partial.csv", "run.csv"]
     # A live holder (this very test's parent, say) is never taken over: refused naming it.
     lock.write_text(json.dumps({"host": socket.gethostname(), "pid": os.getppid()}))
     assert main(argv[:-1] + [str(tmp_path / "run.csv"), "--overwrite"]) == 2

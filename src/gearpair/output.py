@@ -37,7 +37,7 @@ import warnings
 from pathlib import Path
 
 __all__ = ["Output", "Outputs", "STORE_MARKER", "is_gearpair_store", "foreign_files", "TargetInUse",
-           "StaleLockWarning", "lock_holder", "release_locks"]
+           "StaleLockWarning", "LeftoverWarning", "lock_holder", "release_locks"]
 
 # A Zarr store gearpair wrote has this attribute (so --overwrite never replaces a user's folder).
 STORE_MARKER = "gearpair_store"
@@ -52,6 +52,10 @@ class TargetInUse(ValueError):
 
 class StaleLockWarning(UserWarning):
     """A lock left by a run that is no longer running was taken over."""
+
+
+class LeftoverWarning(UserWarning):
+    """A temporary left by a killed run was removed."""
 
 
 # --------------------------------------------------------------------------- the lock
@@ -255,7 +259,8 @@ class Output:
         The target is an existing store to continue (a ``.zarr`` folder written by gearpair).
     """
 
-    def __init__(self, path, suffixes, option: str = "--out", *, overwrite: bool = False, resume: bool = False):
+    def __init__(self, path, suffixes, option: str = "--out", *, overwrite: bool = False, resume: bool = False,
+                 _defer: bool = False):
         self.path = Path(path)
         self.option = option
         self.overwrite = overwrite
@@ -270,14 +275,36 @@ class Output:
             raise ValueError(f"{option} must be in an existing folder, got {str(self.path)!r}")
         if not os.access(folder, os.W_OK):
             raise ValueError(f"{option} must be in a writable folder, got {str(self.path)!r}")
+        self._lock = None
+        if not _defer:
+            self._acquire()
+
+    def _acquire(self) -> None:
         # The lock first, then the target's state: what is checked cannot change under us.
-        self._lock = _Lock(self.path, option)
+        self._lock = _Lock(self.path, self.option)
         self._lock.acquire()
         try:
+            self._remove_leftovers()
             self._check_target()
         except BaseException:
             self.release()
             raise
+
+    def _remove_leftovers(self) -> None:
+        """Remove the temporaries of this target that a killed run left (SIGKILL allows no clean-up).
+        Every writer of the target holds its lock while its temporary exists: holding it now, any
+        temporary of the target (named as :meth:`temporary` and :meth:`commit` name them) is such
+        a leftover."""
+        name, stem, suffix = re.escape(self.path.name), re.escape(self.path.stem), re.escape(self.path.suffix)
+        pattern = re.compile(rf"^(\.{stem}\.[0-9a-f]{{8}}\.partial{suffix}|\.{name}\.[0-9a-f]{{8}}\.old)$")
+        for p in self.path.parent.iterdir():
+            if pattern.match(p.name) and not p.is_symlink():
+                if p.is_dir():
+                    shutil.rmtree(p, ignore_errors=True)
+                else:
+                    p.unlink(missing_ok=True)
+                warnings.warn(f"{self.option} {self.path}: removed {p.name}, the temporary of a run that was "
+                              "killed", LeftoverWarning, stacklevel=4)
 
     def _flag(self, f: str) -> str:
         # The command line says --resume; the Python API resume=True.
@@ -336,12 +363,14 @@ class Output:
 
     @contextlib.contextmanager
     def writing(self):
-        """Yield the temporary path to write; on failure it is removed, the target untouched."""
+        """Yield the temporary path to write; on failure it is removed, the target untouched and
+        its lock released."""
         temp = self.temporary()
         try:
             yield temp
         except BaseException:
             self.discard()
+            self.release()
             raise
 
     def commit(self) -> Path:
@@ -401,9 +430,10 @@ class Outputs:
         """Check one more output now; None when ``path`` is None (not asked for)."""
         if path is None:
             return None
-        if any(o.path.resolve() == Path(path).resolve() for o in self.items):
-            raise ValueError(f"{option} {path} is also another output of this command")
-        out = Output(path, suffixes, option, overwrite=overwrite, resume=resume)
+        out = Output(path, suffixes, option, overwrite=overwrite, resume=resume, _defer=True)
+        if any(o.path.resolve() == out.path.resolve() for o in self.items):
+            raise ValueError(f"{option} {out.path} is also another output of this command")
+        out._acquire()
         self.items.append(out)
         return out
 

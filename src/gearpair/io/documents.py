@@ -139,12 +139,12 @@ def bifurcation_document(diagram: BifurcationDiagram) -> dict:
     for i in range(len(diagram)):
         point = {
             diagram.parameter: float(diagram.values[i]),
-            "period": int(diagram.period[i]) or None,
+            "period": None if np.ma.is_masked(diagram.period[i]) else int(diagram.period[i]) or None,
             "type": type_name(diagram.types[i]),
             "u_max": number(diagram.u_max[i]),
             "u_min": number(diagram.u_min[i]),
             "deviation": number(diagram.deviation[i]),
-            "status": diagram.status[i].name.lower(),
+            "status": None if diagram.status[i] is None else diagram.status[i].name.lower(),  # None: never computed
             "poincare": _points(diagram.poincare[i]),
         }
         if diagram.lyapunov is not None:
@@ -156,7 +156,7 @@ def bifurcation_document(diagram: BifurcationDiagram) -> dict:
     return {
         "parameter": diagram.parameter,
         "message": diagram.message,
-        "complete": all(s.ok for s in diagram.status),
+        "complete": diagram.complete and all(s.ok for s in diagram.status),
         "changes": [{"between": list(c["between"]), "from": c["from"], "to": c["to"]} for c in diagram.changes()],
         "points": points,
         "u0": diagram.u0, "v0": diagram.v0, "first_transient": diagram.first_transient,
@@ -185,6 +185,7 @@ def lyapunov_document(result: LyapunovExponents) -> dict:
 def basins_document(basins: BasinsOfAttraction) -> dict:
     """The JSON summary of ``gearpair basins --json``: the attractors and their shares."""
     return {
+        "complete": basins.complete,  # False: the shares are of the computed points
         "attractors": [{
             "label": a.label, "period": a.period, "type": type_name(a.type),
             "fraction": a.fraction, "u_max": number(a.u_max), "u_min": number(a.u_min),
@@ -199,16 +200,19 @@ def basins_document(basins: BasinsOfAttraction) -> dict:
 
 def map_document(pmap: ParameterMap) -> dict:
     """The JSON summary of ``gearpair map --json``: shares per period and type, λ1 range."""
-    n = pmap.period.size
-    periods, counts = np.unique(pmap.period, return_counts=True)
-    names = np.array([type_name(t) or "none" for t in pmap.types.ravel()])
+    # Shares of the computed points (all of them, unless read from an unfinished store).
+    done = np.ones(pmap.period.shape, bool) if pmap.computed is None else np.asarray(pmap.computed, bool)
+    n = int(done.sum())
+    periods, counts = np.unique(np.ma.getdata(pmap.period)[done], return_counts=True)
+    names = np.array([type_name(t) or "none" for t in pmap.types[done]])
     types, tcounts = np.unique(names, return_counts=True)
     doc = {
         "parameters": list(pmap.parameters),
         "grid": {name: [float(v[0]), float(v[-1]), len(v)] for name, v in zip(pmap.parameters, pmap.values)},
         "period_fractions": {str(int(p)) if p else "not_periodic": c / n for p, c in zip(periods, counts)},
         "type_fractions": {str(t): c / n for t, c in zip(types, tcounts)},
-        "failed": sum(not s.ok for s in pmap.status.ravel()),
+        "complete": pmap.complete,
+        "failed": sum(not s.ok for s in pmap.status[done]),
         "u0": pmap.u0, "v0": pmap.v0,
         **_window(pmap),
         "model": model_record(pmap.model),

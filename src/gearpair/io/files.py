@@ -154,6 +154,9 @@ def write_diagram(diagram: BifurcationDiagram, path) -> Path:
     """
     path = Path(path)
     if path.suffix.lower() == ".csv":
+        if not diagram.complete:
+            raise ValueError("an incomplete diagram (read from an unfinished store) is not written as CSV, "
+                             "which has no place to say so: write .nc or .zarr (complete = 0 and the computed mask)")
         extra = [name for name, _, _ in PHYSICAL_QUANTITIES] if diagram.physical is not None else []
         rows = ([repr(float(diagram.values[i])), k, repr(float(u)), repr(float(v)), int(diagram.period[i]),
                  type_name(diagram.types[i]) or "", repr(float(diagram.u_max[i])), repr(float(diagram.u_min[i]))]
