@@ -128,3 +128,29 @@ def test_the_encoder_refuses_a_variable_without_units_or_long_name():
     ds = describe(xr.Dataset({"new_quantity": ("x", np.zeros(2), {"units": "m", "long_name": "a length"}),
                               "u_max": ("x", np.zeros(2))}))
     assert ds["new_quantity"].attrs["units"] == "m" and ds["u_max"].attrs["long_name"] == "largest u over the window"
+
+
+def test_every_grid_result_is_cf_and_incomplete_ones_say_so(tmp_path):
+    # Basins carry the attractor variables (before: units and long_name invented for them).
+    from gearpair.dynamics import basins_of_attraction
+    from gearpair.execution import SerialExecutor
+
+    b = basins_of_attraction(preset("fig5"), points=(2, 2), executor=SerialExecutor(), progress=False, **SHORT)
+    ds = b.to_xarray()
+    _cf(ds)
+    assert ds.attrs["complete"] == 1 and "computed" not in ds
+
+
+def test_open_refuses_what_gearpair_did_not_write_naming_the_path(tmp_path):
+    folder = tmp_path / "plain"
+    folder.mkdir()
+    text = tmp_path / "notes.nc"
+    text.write_text("not NetCDF")
+    other = tmp_path / "other.nc"
+    xr.Dataset({"x": ("i", np.zeros(2))}).to_netcdf(other, engine="scipy")
+    for path, why in ((folder, "is a folder without Zarr metadata"), (text, "cannot be read as a NetCDF-3 file"),
+                      (other, "was not written by gearpair")):
+        with pytest.raises(ValueError, match=f"{path.name}.* {why}.*expected a .nc file or a .zarr store"):
+            gearpair.open(path)
+    with pytest.raises(FileNotFoundError, match="does not exist"):
+        gearpair.open(tmp_path / "none.nc")
