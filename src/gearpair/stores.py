@@ -130,10 +130,25 @@ def _check_definition(path: Path, group, action: str) -> bool:
     return True
 
 
+class _Reader:
+    """An array read whole when its chunks decode (one request), else unit by unit: a damaged
+    chunk then fails only the units it holds."""
+
+    def __init__(self, arr):
+        self.arr = arr
+        try:
+            self.whole = arr[...]
+        except Exception:  # noqa: BLE001 - a damaged chunk fails to decode
+            self.whole = None
+
+    def __getitem__(self, index):
+        return self.arr[index] if self.whole is None else self.whole[index]
+
+
 def _flags(group, name) -> np.ndarray:
-    """The done flags, one by one (1 done, 0 not, -1 unreadable: its chunk fails to decode)."""
-    arr = group[name]
-    out = np.zeros(arr.shape[0], dtype=np.int64)
+    """The done flags (1 done, 0 not, -1 unreadable: its chunk fails to decode)."""
+    arr = _Reader(group[name])
+    out = np.zeros(arr.arr.shape[0], dtype=np.int64)
     for k in range(out.size):
         try:
             out[k] = 1 if int(arr[k]) == 1 else 0
@@ -142,13 +157,17 @@ def _flags(group, name) -> np.ndarray:
     return out
 
 
-def _check_units(group, done_name, digest_name, names, read) -> tuple[np.ndarray, dict]:
+def _check_units(group, done_name, digest_name, names, unit) -> tuple[np.ndarray, dict]:
     """Which units are done and verify: their flag is readable and 1, and each variable's data
-    has the stored digest. Returns the verified mask and {unit: [what failed]}."""
+    (``unit(k)`` indexes unit k along the first axis) has the stored digest. Returns the
+    verified mask and {unit: [what failed]}."""
     flags = _flags(group, done_name)
     done = flags == 1
     problems = {int(k): [f"its flag in {done_name!r} is unreadable"] for k in np.flatnonzero(flags < 0)}
-    digests = group[digest_name]
+    if not done.any():
+        return done, problems
+    digests = _Reader(group[digest_name])
+    data = {name: _Reader(group[name]) for name in names}
     for k in np.flatnonzero(done):
         try:
             stored = digests[k]
@@ -157,13 +176,13 @@ def _check_units(group, done_name, digest_name, names, read) -> tuple[np.ndarray
             done[k] = False
             continue
         bad = []
-        for name in names:
+        for j, name in enumerate(names):
             try:
-                values = read(k, name)
+                values = data[name][unit(k)]
             except Exception as exc:  # noqa: BLE001 - a truncated chunk fails to decode
                 bad.append(f"{name!r} unreadable: {type(exc).__name__}")
                 continue
-            if digest(values) != stored[names.index(name)]:
+            if digest(values) != stored[j]:
                 bad.append(repr(name))
         if bad:
             problems[int(k)] = bad
@@ -214,13 +233,8 @@ def verify_store(path) -> StoreCheck:
         if name not in arrays:
             raise StoreError(f"store {path} is damaged: its array {name!r} is missing; {action}")
     rows = int(group.attrs.get("rows_per_chunk", 1))
-    if kind == "grid":
-        def read(k, name):
-            return group[name][k * rows:(k + 1) * rows]
-    else:
-        def read(k, name):
-            return group[name][k]
-    done, problems = _check_units(group, done_name, digest_name, names, read)
+    unit_index = (lambda k: slice(k * rows, (k + 1) * rows)) if kind == "grid" else (lambda k: k)
+    done, problems = _check_units(group, done_name, digest_name, names, unit_index)
     if problems:
         k, what = next(iter(problems.items()))
         more = f" (and {len(problems) - 1} more {unit}s)" if len(problems) > 1 else ""
@@ -282,10 +296,10 @@ class _Store:
     def _digests(self, unit: dict) -> np.ndarray:
         return np.array([digest(unit[name]) for name in self.names], dtype=np.uint64)
 
-    def _verify(self, read) -> np.ndarray:
+    def _verify(self, unit) -> np.ndarray:
         """The done flags that verify (the rule of :func:`verify_store`); a unit that does not is
         said, flagged not done (a damaged flag chunk is written anew) and computed again."""
-        done, problems = _check_units(self.group, self.done_name, self.digest_name, self.names, read)
+        done, problems = _check_units(self.group, self.done_name, self.digest_name, self.names, unit)
         for k, what in problems.items():
             warnings.warn(f"store {self.path}: {self.unit} {k} did not verify ({', '.join(what)}); "
                           "it is computed again", StoreWarning, stacklevel=3)
@@ -325,7 +339,7 @@ class GridStore(_Store):
         super().__init__(output, template, encoding, "job_fingerprint", "job")
         self.rows = int(self.group.attrs["rows_per_chunk"])
         self.n1 = template.sizes[template[self.names[0]].dims[0]]
-        self.done = self._verify(lambda k, name: self.group[name][slice(*self._bounds(k))])
+        self.done = self._verify(lambda k: slice(*self._bounds(k)))
 
     def _bounds(self, k):
         return k * self.rows, min(self.n1, (k + 1) * self.rows)
@@ -366,7 +380,7 @@ class SweepStore(_Store):
             raise ValueError(f"a resumable sweep store must end in .zarr, got {str(output.path)!r}")
         encoding = {name: {"chunks": (1,) + template[name].shape[1:]} for name in template.data_vars}
         super().__init__(output, template, encoding, "sweep_fingerprint", "sweep")
-        flags = self._verify(lambda i, name: self.group[name][i])
+        flags = self._verify(lambda i: i)
         # The sweep follows the attractor: only the leading run of verified values can be kept.
         self.done = int(np.argmin(flags)) if not flags.all() else int(flags.size)
 
