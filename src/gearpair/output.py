@@ -74,6 +74,8 @@ def _read_lock(path: Path) -> dict | None:
 
 
 def _running(pid) -> bool:
+    if os.name == "nt":  # os.kill(pid, 0) sends CTRL_C_EVENT there: no safe check, assume it runs
+        return True
     try:
         os.kill(int(pid), 0)
     except ProcessLookupError:
@@ -108,6 +110,7 @@ class _Lock:
         self.target = target
         self.option = option
         self.path = _lock_path(target)
+        self.pid = os.getpid()  # a forked child inherits _HELD: only the creator releases
         self.text = json.dumps({"host": socket.gethostname(), "pid": os.getpid(),
                                 "started": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
                                 "target": self.target.name})
@@ -160,7 +163,7 @@ class _Lock:
                       "which is no longer running", StaleLockWarning, stacklevel=4)
 
     def release(self) -> None:
-        if _HELD.get(self.path) is not self:
+        if _HELD.get(self.path) is not self or os.getpid() != self.pid:
             return
         del _HELD[self.path]
         with contextlib.suppress(OSError):
