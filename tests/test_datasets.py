@@ -154,3 +154,19 @@ def test_open_refuses_what_gearpair_did_not_write_naming_the_path(tmp_path):
             gearpair.open(path)
     with pytest.raises(FileNotFoundError, match="does not exist"):
         gearpair.open(tmp_path / "none.nc")
+
+
+def test_a_physical_sweep_store_keeps_its_attributes_and_opens_verified(tmp_path, capsys):
+    # Appending the physical results to a finished sweep store replaced its global attributes
+    # with none (xarray's append): it was then "not a store written by gearpair", its model gone.
+    from pathlib import Path
+
+    config = Path(__file__).parents[1] / "examples" / "spur-pair.toml"
+    store = tmp_path / "sweep.zarr"
+    argv = ["bifurcation", "--config", str(config), "--range", "0.8", "0.82", "--points", "2", "--transient", "30",
+            "--periods", "8", "--no-progress", "--out", str(store)]
+    assert main(argv) == 0
+    d = gearpair.open(store)
+    assert d.complete and d.physical is not None and d.model.scales is not None
+    assert main(argv + ["--resume"]) == 0, capsys.readouterr().err
+    np.testing.assert_array_equal(gearpair.open(store).physical["dynamic_factor"], d.physical["dynamic_factor"])

@@ -70,11 +70,18 @@ def add_physical_to_store(diagram: BifurcationDiagram, path) -> Path:
     """Add a finished sweep's physical results to its ``.zarr`` store (new variables along the
     swept parameter), and consolidate its metadata again."""
     import xarray as xr
+    import zarr
 
     ds = describe(xr.Dataset(_physical_vars(diagram.physical, diagram.parameter),
                              coords={"order": ("order", PHYSICAL_ORDERS)}))
-    ds.attrs.clear()  # the store keeps its own global attributes
-    ds.to_zarr(path, mode="a", consolidated=True, zarr_format=ZARR_FORMAT)
+    ds.attrs.clear()
+    # The store keeps its own global attributes: xarray's append replaces them with the Dataset's
+    # (which left a physical sweep's store with none: not a store, its model gone), so they are
+    # put back as they were before the metadata is consolidated.
+    keep = dict(zarr.open_group(str(path), mode="r", use_consolidated=False).attrs)
+    ds.to_zarr(path, mode="a", consolidated=False, zarr_format=ZARR_FORMAT)
+    zarr.open_group(str(path), mode="r+", use_consolidated=False).attrs.update(keep)
+    zarr.consolidate_metadata(str(path))
     return Path(path)
 
 
