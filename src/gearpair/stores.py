@@ -9,9 +9,9 @@ computed again and reported; a store whose layout is broken (a variable gone) is
 it. The store's attributes carry a fingerprint of the job (points, model, settings), the
 gearpair version, and whether it is complete.
 
-What defines the result besides the units' data (every global attribute but ``complete``: the
-model, the settings, the fingerprint; not ``history``; each array's dtype, layout and attributes; the values of
-the coordinates) is digested item by item when the store is created
+What defines the result besides the units' data (every global attribute but ``complete`` and
+``history``: the model, the settings, the fingerprint; each array's dtype, layout and attributes;
+the values of the coordinates) is digested item by item when the store is created
 (:data:`DEFINITION_ATTR`) and checked by ``--resume`` and by ``gearpair.open``
 (:func:`verify_store`): an edited model, a scaled coordinate or a changed dtype is refused,
 naming it. The same function checks the units for both; ``--resume`` computes a unit that fails
