@@ -200,6 +200,9 @@ def test_a_killed_sweep_opens_with_its_never_computed_values_missing(tmp_path, r
     store = tmp_path / "sweep.zarr"
     code, _ = _stop_after(SWEEP + ["--out", str(store)], store, "done", 3, signal.SIGKILL)
     assert code == -signal.SIGKILL
+    # A value cut short holds data but no flag: as if killed between the two, the last value
+    # gets numbers; they must not show.
+    zarr.open_group(str(store), mode="r+", use_consolidated=False)["u_max"][19] = 1.234
     d = _open_incomplete(store)
     ref = reference["sweep"]
     k = int(np.count_nonzero(d.computed))
