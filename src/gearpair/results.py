@@ -670,7 +670,8 @@ class Attractor(_Result):
     points : ndarray, shape (n, 2)
         Its Poincaré points (the last n of a representative window).
     fraction : float
-        Share of the grid attracted to it.
+        Share of the grid attracted to it (of the computed points, for basins read from an
+        unfinished store).
     u_max, u_min : float
     """
 
