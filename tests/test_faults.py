@@ -382,9 +382,11 @@ def test_two_runs_writing_one_new_store_one_wins_the_other_is_refused(tmp_path, 
     assert sorted(p.name for p in tmp_path.iterdir()) == ["same.zarr"]  # no lock, no temporary
 
 
-def test_a_store_being_written_cannot_be_resumed_and_opens_as_incomplete(tmp_path, capsys):
+def test_a_store_being_written_cannot_be_resumed_and_opens_as_incomplete_saying_so(tmp_path, capsys):
     store = tmp_path / "grid.zarr"
-    proc = subprocess.Popen(CLI + GRID + ["--out", str(store)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    # 32 chunks, each ten times the reference's work (about 1 s): stopped once the checks are made.
+    long = GRID[:2] + ["32"] + GRID[3:5] + ["25000"] + GRID[6:]
+    proc = subprocess.Popen(CLI + long + ["--out", str(store)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True)
     try:
         deadline = time.monotonic() + 180
@@ -392,17 +394,20 @@ def test_a_store_being_written_cannot_be_resumed_and_opens_as_incomplete(tmp_pat
             time.sleep(0.02)
         if proc.poll() is not None:
             pytest.fail(f"the run ended before the test could meet it: {proc.stderr.read()}")
-        assert main(GRID + ["--out", str(store), "--resume"]) == 2
-        err = capsys.readouterr().err
-        assert err.count("\n") == 1 and f"is in use by pid {proc.pid} on host {socket.gethostname()}" in err, err
         with warnings.catch_warnings(record=True) as seen:
             warnings.simplefilter("always")
-            gearpair.open(store)
+            assert not gearpair.open(store).complete
         assert any(f"being written by pid {proc.pid}" in str(w.message) for w in seen)
+        assert main(long + ["--out", str(store), "--resume"]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and f"is in use by pid {proc.pid} on host {socket.gethostname()}" in err, err
+        assert proc.poll() is None  # refused while it ran
     finally:
+        proc.send_signal(signal.SIGINT)  # a clean stop releases the lock
         _, err = proc.communicate(timeout=300)
-    assert proc.returncode == 0, err
-    assert gearpair.open(store).complete
+    assert proc.returncode == 130, err
+    assert not (tmp_path / ".grid.zarr.lock").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["grid.zarr"]
 
 
 def test_a_stale_lock_is_taken_over_and_said(tmp_path, capsys):

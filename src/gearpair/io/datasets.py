@@ -603,7 +603,7 @@ def open(path, *, verify: bool = True):  # noqa: A001 - gearpair.open reads a fi
             check = verify_store(path)
         try:
             # The files as they are, not the consolidated copy: what was verified is what is read.
-            with xr.open_zarr(path, consolidated=False) as ds:
+            with xr.open_zarr(path, consolidated=False, chunks=None) as ds:  # numpy, not dask: one read per array
                 ds = ds.load()
         except Exception as exc:  # noqa: BLE001 - zarr and xarray raise many kinds
             raise ValueError(f"{path} cannot be read as a Zarr store ({type(exc).__name__}: "
