@@ -359,7 +359,7 @@ class GridStore(_Store):
     def load(self):
         import xarray as xr
 
-        with xr.open_zarr(self.path, consolidated=True) as ds:
+        with xr.open_zarr(self.path, consolidated=True, chunks=None) as ds:  # numpy: one read per array
             return ds.load()
 
 
