@@ -249,7 +249,13 @@ def _dtype_changed(store):
     return "dtype of period"
 
 
-@pytest.mark.parametrize("tamper", [_model_edited, _coordinate_scaled, _dtype_changed])
+def _consolidated_model_edited(store):
+    # Only the consolidated copy, which xarray reads (gearpair reads and checks the files).
+    _edit_json(store / ".zmetadata", lambda meta: meta["metadata"][".zattrs"].update(model_omega=0.9))
+    return "attribute model_omega in .zmetadata"
+
+
+@pytest.mark.parametrize("tamper", [_model_edited, _coordinate_scaled, _dtype_changed, _consolidated_model_edited])
 def test_metadata_changed_by_hand_is_refused_at_open_and_at_resume(tmp_path, reference, capsys, tamper):
     store = _finished_grid(tmp_path, reference)
     what = tamper(store)

@@ -122,7 +122,8 @@ def _check_definition(path: Path, group, action: str) -> bool:
     gone = [k[len("dtype of "):] for k in stored if k.startswith("dtype of ") and k not in now]
     if gone:
         raise StoreError(f"store {path} is damaged: its array {gone[0]!r} is missing; {action}")
-    changed = [k for k, v in stored.items() if now.get(k) != v]
+    # The files first (what gearpair reads); when they are as created, the copy xarray reads.
+    changed = [k for k, v in stored.items() if now.get(k) != v] or _consolidated_differs(path, stored)
     if changed:
         more = f" and {len(changed) - 3} more" if len(changed) > 3 else ""
         raise StoreError(f"store {path} is not what it was created with: the {', the '.join(changed[:3])}{more} "
@@ -143,6 +144,27 @@ class _Reader:
 
     def __getitem__(self, index):
         return self.arr[index] if self.whole is None else self.whole[index]
+
+
+def _consolidated_differs(path: Path, stored: dict) -> list[str]:
+    """What the consolidated copy of the metadata (``.zmetadata``: what xarray reads) says
+    otherwise than the store's own files (what gearpair reads and checks)."""
+    meta = _json(path / ".zmetadata").get("metadata")
+    if not isinstance(meta, dict):
+        return []
+
+    def same(a, b):
+        return json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True)
+
+    files, copy = _json(path / ".zattrs"), meta.get(".zattrs", {})
+    out = [f"attribute {k} in .zmetadata" for k in sorted(set(files) | set(copy))
+           if k not in _MUTABLE_ATTRS and not same(files.get(k), copy.get(k))]
+    for name in sorted(k[len("dtype of "):] for k in stored if k.startswith("dtype of ")):
+        for part in (".zarray", ".zattrs"):
+            key = f"{name}/{part}"
+            if key in meta and not same(meta[key], _json(path / name / part)):
+                out.append(f"{'layout' if part == '.zarray' else 'attributes'} of {name} in .zmetadata")
+    return out
 
 
 def _flags(group, name) -> np.ndarray:
