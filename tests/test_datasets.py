@@ -19,11 +19,20 @@ from gearpair.cli import main
 SHORT = dict(transient=20, periods=8)
 
 
+def _needs_units(var) -> bool:
+    # CF: numbers carry units; strings and flag variables (codes with flag_meanings) need none.
+    return var.dtype.kind not in "US" and "flag_values" not in var.attrs
+
+
 def _cf(ds):
     assert ds.attrs["Conventions"] == "CF-1.10" and ds.attrs["gearpair_version"] == gearpair.__version__
     assert "history" in ds.attrs and "model_json" in ds.attrs
-    missing = [n for n, v in ds.variables.items() if not ("units" in v.attrs and "long_name" in v.attrs)]
+    missing = [n for n, v in ds.variables.items()
+               if "long_name" not in v.attrs or (_needs_units(v) and "units" not in v.attrs)]
     assert missing == []
+    # The encoder invents neither: a long_name that is only the variable's name spelled out
+    # would be the old fallback ("1", name) that made this check pass whatever was written.
+    assert [n for n, v in ds.variables.items() if v.attrs["long_name"] == n.replace("_", " ")] == []
     assert not set(ds.attrs) & set(ds.coords), "a global attribute is named like a coordinate"
 
 
@@ -105,3 +114,59 @@ def test_reprs_are_a_few_lines_with_an_html_form(trajectory):
     text = repr(trajectory)
     assert len(text.splitlines()) < 10 and len(text) < 600
     assert trajectory._repr_html_().startswith("<div>")
+
+
+def test_the_encoder_refuses_a_variable_without_units_or_long_name():
+    # What makes the CF check above able to fail: a variable the encoding does not know and that
+    # brings no units of its own is an error, not ("1", its name).
+    from gearpair.encoding import describe
+
+    with pytest.raises(ValueError, match="variable 'new_quantity' has no units"):
+        describe(xr.Dataset({"new_quantity": ("x", np.zeros(2))}))
+    with pytest.raises(ValueError, match="variable 'new_quantity' has no long_name"):
+        describe(xr.Dataset({"new_quantity": ("x", np.zeros(2), {"units": "m"})}))
+    ds = describe(xr.Dataset({"new_quantity": ("x", np.zeros(2), {"units": "m", "long_name": "a length"}),
+                              "u_max": ("x", np.zeros(2))}))
+    assert ds["new_quantity"].attrs["units"] == "m" and ds["u_max"].attrs["long_name"] == "largest u over the window"
+
+
+def test_every_grid_result_is_cf_and_incomplete_ones_say_so(tmp_path):
+    # Basins carry the attractor variables (before: units and long_name invented for them).
+    from gearpair.dynamics import basins_of_attraction
+    from gearpair.execution import SerialExecutor
+
+    b = basins_of_attraction(preset("fig5"), points=(2, 2), executor=SerialExecutor(), progress=False, **SHORT)
+    ds = b.to_xarray()
+    _cf(ds)
+    assert ds.attrs["complete"] == 1 and "computed" not in ds
+
+
+def test_open_refuses_what_gearpair_did_not_write_naming_the_path(tmp_path):
+    folder = tmp_path / "plain"
+    folder.mkdir()
+    text = tmp_path / "notes.nc"
+    text.write_text("not NetCDF")
+    other = tmp_path / "other.nc"
+    xr.Dataset({"x": ("i", np.zeros(2))}).to_netcdf(other, engine="scipy")
+    for path, why in ((folder, "is a folder without Zarr metadata"), (text, "cannot be read as a NetCDF-3 file"),
+                      (other, "was not written by gearpair")):
+        with pytest.raises(ValueError, match=f"{path.name}.* {why}.*expected a .nc file or a .zarr store"):
+            gearpair.open(path)
+    with pytest.raises(FileNotFoundError, match="does not exist"):
+        gearpair.open(tmp_path / "none.nc")
+
+
+def test_a_physical_sweep_store_keeps_its_attributes_and_opens_verified(tmp_path, capsys):
+    # Appending the physical results to a finished sweep store replaced its global attributes
+    # with none (xarray's append): it was then "not a store written by gearpair", its model gone.
+    from pathlib import Path
+
+    config = Path(__file__).parents[1] / "examples" / "spur-pair.toml"
+    store = tmp_path / "sweep.zarr"
+    argv = ["bifurcation", "--config", str(config), "--range", "0.8", "0.82", "--points", "2", "--transient", "30",
+            "--periods", "8", "--no-progress", "--out", str(store)]
+    assert main(argv) == 0
+    d = gearpair.open(store)
+    assert d.complete and d.physical is not None and d.model.scales is not None
+    assert main(argv + ["--resume"]) == 0, capsys.readouterr().err
+    np.testing.assert_array_equal(gearpair.open(store).physical["dynamic_factor"], d.physical["dynamic_factor"])
