@@ -133,6 +133,7 @@ LAYERS = {
     "gearpair._validate": 0, "gearpair._kernels": 0, "gearpair._lazy": 0,
     "gearpair.model": 1, "gearpair.gears": 1, "gearpair.parameters": 1, "gearpair.options": 1, "gearpair.encoding": 1,
     "gearpair.stopping": 1,
+    "gearpair.systems": 1, "gearpair.system_results": 3, "gearpair.general": 4,  # issue 21, the general model
     "gearpair.system": 2, "gearpair.presets": 2, "gearpair.config": 2,
     "gearpair.results": 3, "gearpair.stores": 3, "gearpair.output": 3,
     "gearpair.integrate": 4, "gearpair.steady": 4, "gearpair.periodic": 4, "gearpair.dynamics": 4,

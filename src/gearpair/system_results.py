@@ -1,0 +1,106 @@
+"""Frozen results of the general piecewise-linear model (:mod:`gearpair.systems`), with a state dimension.
+
+Kept apart from :mod:`gearpair.results` (the eq. 2 results, whose fields are u and u'): these
+carry states of any size 2n, the output quantity z = d·q − e of the chosen clearance and each
+clearance's contact pattern. Data only, short reprs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .encoding import Status
+
+__all__ = ["ContactPattern", "SystemTrajectory", "SystemOrbit"]
+
+
+@dataclass(frozen=True, repr=False)
+class ContactPattern:
+    """Time each clearance spent below its gap (lower bound in contact), inside it, above it.
+
+    ``fractions`` (m, 3): columns lower contact, free, upper contact, each row summing to 1 over
+    the span counted; ``sides_visited`` the sides (-1, 0, 1) each clearance entered.
+    """
+
+    fractions: np.ndarray
+    sides_visited: tuple
+
+    def __repr__(self) -> str:
+        rows = "; ".join(f"#{j}: lo {f[0]:.2f} free {f[1]:.2f} hi {f[2]:.2f}" for j, f in enumerate(self.fractions))
+        return f"ContactPattern({rows})"
+
+
+@dataclass(frozen=True, repr=False)
+class SystemTrajectory:
+    """A run of the general model: samples, stroboscopic points, output extremes, crossings.
+
+    ``t`` (M,) sample times and ``y`` (M, 2n) states (positions then velocities); ``z`` the
+    output quantity at the samples; ``strobe`` (P+1, 2n) the states at the period ends of the
+    window (the Poincaré points); ``z_min``, ``z_max`` per period; ``crossing_t`` (absolute
+    times), ``crossing_clearance``, ``crossing_side`` (side entered); ``contact`` over the window.
+    """
+
+    system: object
+    t: np.ndarray
+    y: np.ndarray
+    z: np.ndarray
+    strobe: np.ndarray
+    z_min: np.ndarray
+    z_max: np.ndarray
+    crossing_t: np.ndarray
+    crossing_clearance: np.ndarray
+    crossing_side: np.ndarray
+    contact: ContactPattern
+    status: Status
+    stats: dict
+
+    @property
+    def y_end(self) -> np.ndarray:
+        return self.strobe[-1]
+
+    def __repr__(self) -> str:
+        return (f"SystemTrajectory(n={self.system.n}, periods={len(self.strobe) - 1}, samples={len(self.t)}, "
+                f"crossings={len(self.crossing_t)}, z in [{np.min(self.z_min):.4g}, {np.max(self.z_max):.4g}], "
+                f"status={self.status.value})")
+
+
+@dataclass(frozen=True, repr=False)
+class SystemOrbit:
+    """An n-periodic orbit of the general model by shooting, with its 2n Floquet multipliers.
+
+    ``liouville`` is exp(−tr(M⁻¹C) nT), which the product of the multipliers (``det``, the
+    determinant of the monodromy) must equal; ``liouville_error`` their relative difference.
+    """
+
+    system: object
+    state: np.ndarray
+    period: int
+    phase: float
+    multipliers: np.ndarray
+    monodromy: np.ndarray
+    det: float
+    liouville: float
+    z_min: float
+    z_max: float
+    contact: ContactPattern
+    converged: bool
+    iterations: int
+    residual: float
+    message: str
+
+    @property
+    def liouville_error(self) -> float:
+        return abs(self.det - self.liouville) / abs(self.liouville)
+
+    @property
+    def stable(self) -> bool:
+        return bool(self.converged and np.max(np.abs(self.multipliers)) < 1.0)
+
+    def __repr__(self) -> str:
+        if not self.converged:
+            return f"SystemOrbit(not converged: {self.message})"
+        return (f"SystemOrbit(period={self.period}, z in [{self.z_min:.6g}, {self.z_max:.6g}], "
+                f"|mu|max={np.max(np.abs(self.multipliers)):.4g}, {'stable' if self.stable else 'unstable'}, "
+                f"Liouville rel. error {self.liouville_error:.1e})")

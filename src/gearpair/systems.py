@@ -1,0 +1,482 @@
+"""The general piecewise-linear model of issue 21: any number of degrees of freedom and clearances.
+
+    M q'' + C q' + K q + Σ_j d_j k_j(t) g_j(d_j·q − e_j(t)) = F(t),
+    g_j(z) = z − hi_j (z > hi_j),   0 (lo_j <= z <= hi_j),   z − lo_j (z < lo_j),
+
+with q in Rⁿ, M symmetric positive definite, C and K constant; for each clearance j a
+direction d_j (the relative displacement across it is d_j·q), a gap [lo_j, hi_j] (one-sided
+with ±inf), a T-periodic stiffness law k_j(t) and an optional T-periodic transmission error
+e_j(t); F(t) T-periodic per degree of freedom, T = 2π/Ω. The paper's eq. 2 is the instance
+n = 1, M = 1, C = 2ζ, K = 0, d = 1, gap [−1, 1], k = w, e = 0
+(:meth:`PiecewiseLinearSystem.from_gear_pair`).
+
+Between switching events the equation is linear with T-periodic coefficients in each contact
+pattern (which clearances touch, and on which side); the compiled kernel
+(:mod:`gearpair._kernels.general`) integrates it pattern by pattern. This module is the model
+(layer 1): the frozen dataclasses, their checks, the TOML ``[system]`` table
+(:func:`system_from_toml`) and the packing of a system into the kernel's arrays
+(:func:`kernel_arrays`, the layout written down in :mod:`gearpair._kernels.general_contract`).
+
+Decisions (documented here once):
+
+- A gap needs lo < hi strictly. A zero gap (lo = hi) makes g_j linear, g_j(z) = z − lo: that is
+  a linear spring, to be put in K (and the kernel would chatter between two empty regions).
+  Either bound may be infinite (lo = −inf: one-sided); both infinite is a clearance that never
+  closes (its d·q − e can still be the output quantity).
+- A stiffness law is one of :class:`Fourier` (mean, cos, sin: harmonics 1, 2, ... of Ω),
+  :class:`RectangularWave` (k = high while (t/T − phase) mod 1 < high_fraction, else low;
+  0 < high_fraction < 1, 0 <= phase < 1) or :class:`SampledWave` (N >= 2 values at
+  t = iT/N, periodic, linear between samples). Stiffness values must be finite; they may be
+  any sign (a negative stiffness is a modelling choice, not an input error).
+- Forcing and transmission error are :class:`Fourier` series.
+- The output quantity (drawn, classified) is clearance ``output``'s d·q − e (default 0).
+
+Wiring ``[system]`` into every command's ``--config`` is for after issue 19's command-line
+changes are merged (note for the lead): :func:`system_from_toml` already reads the table.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import _validate
+from ._kernels import general_contract as gc
+
+__all__ = ["Fourier", "RectangularWave", "SampledWave", "Clearance", "PiecewiseLinearSystem", "system_from_toml",
+           "kernel_arrays", "MAX_CLEARANCES"]
+
+# The kernel keeps the last step size of every contact pattern (3**m of them): bounded here.
+MAX_CLEARANCES = 8
+
+
+def _reals(name: str, values, *, allow_empty: bool = True) -> tuple[float, ...]:
+    if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
+        raise _validate.KindError(f"{name} must be a list of real numbers, got {values!r}")
+    out = tuple(_validate.real(f"{name}[{i}]", v) for i, v in enumerate(values))
+    if not out and not allow_empty:
+        raise ValueError(f"{name} must not be empty, got {list(values)!r}")
+    return out
+
+
+def _matrix(name: str, value, n: int | None = None) -> np.ndarray:
+    try:
+        arr = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise _validate.KindError(f"{name} must be a square matrix of real numbers, got {value!r}") from None
+    if arr.ndim == 0 and n == 1:
+        arr = arr.reshape(1, 1)
+    if arr.ndim != 2 or arr.shape[0] != arr.shape[1] or arr.shape[0] < 1:
+        raise ValueError(f"{name} must be a square matrix (a list of rows), got shape {arr.shape}")
+    if n is not None and arr.shape[0] != n:
+        raise ValueError(f"{name} must be {n}x{n} like the mass matrix, got {arr.shape[0]}x{arr.shape[1]}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite, got {arr.tolist()!r}")
+    return arr
+
+
+def _frozen(arr: np.ndarray) -> tuple:
+    return tuple(tuple(float(x) for x in row) for row in arr)
+
+
+@dataclass(frozen=True)
+class Fourier:
+    """A T-periodic Fourier series: mean + Σ_n cos[n-1] cos nΩt + sin[n-1] sin nΩt."""
+
+    mean: float = 0.0
+    cos: tuple[float, ...] = ()
+    sin: tuple[float, ...] = ()
+
+    def __post_init__(self):
+        object.__setattr__(self, "mean", _validate.real("mean", self.mean))
+        object.__setattr__(self, "cos", _reals("cos", self.cos))
+        object.__setattr__(self, "sin", _reals("sin", self.sin))
+
+    @property
+    def n_harmonics(self) -> int:
+        return max(len(self.cos), len(self.sin))
+
+    def __call__(self, t, omega: float):
+        t = np.asarray(t, dtype=float)
+        out = np.full(t.shape, self.mean)
+        for n, c in enumerate(self.cos, 1):
+            out = out + c * np.cos(n * omega * t)
+        for n, s in enumerate(self.sin, 1):
+            out = out + s * np.sin(n * omega * t)
+        return out
+
+    def _pieces(self):
+        return [(0.0, 1.0, 0.0, 0.0)]
+
+
+@dataclass(frozen=True)
+class RectangularWave:
+    """k = high while (t/T − phase) mod 1 < high_fraction, else low (the single/double contact wave)."""
+
+    low: float
+    high: float
+    high_fraction: float
+    phase: float = 0.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "low", _validate.real("low", self.low))
+        object.__setattr__(self, "high", _validate.real("high", self.high))
+        object.__setattr__(self, "high_fraction", _validate.real("high_fraction", self.high_fraction,
+                                                                 "in (0, 1)", lambda x: 0.0 < x < 1.0))
+        object.__setattr__(self, "phase", _validate.real("phase", self.phase, "in [0, 1) (a fraction of the period)",
+                                                         lambda x: 0.0 <= x < 1.0))
+
+    mean = 0.0  # no Fourier part
+    cos = ()
+    sin = ()
+
+    def __call__(self, t, omega: float):
+        s = np.mod(np.asarray(t, dtype=float) * omega / (2.0 * math.pi) - self.phase, 1.0)
+        return np.where(s < self.high_fraction, self.high, self.low)
+
+    def _pieces(self):
+        """(s0, s1, k(s0+), k(s1-)) over one period in phase fraction s = t/T mod 1."""
+        a = self.phase
+        b = (self.phase + self.high_fraction) % 1.0
+        cuts = sorted({0.0, a, b, 1.0})
+        out = []
+        for s0, s1 in zip(cuts[:-1], cuts[1:]):
+            if s1 <= s0:
+                continue
+            mid = 0.5 * (s0 + s1)
+            k = self.high if (mid - a) % 1.0 < self.high_fraction else self.low
+            out.append((s0, s1, k, k))
+        return out
+
+
+@dataclass(frozen=True)
+class SampledWave:
+    """N >= 2 values of k at t = iT/N, i = 0..N-1: periodic, linear between samples."""
+
+    samples: tuple[float, ...]
+
+    def __post_init__(self):
+        values = _reals("samples", self.samples)
+        if len(values) < 2:
+            raise ValueError(f"samples must hold at least 2 values over the period, got {list(values)!r}")
+        object.__setattr__(self, "samples", values)
+
+    mean = 0.0
+    cos = ()
+    sin = ()
+
+    def __call__(self, t, omega: float):
+        v = np.array(self.samples)
+        n = v.size
+        x = np.mod(np.asarray(t, dtype=float) * omega / (2.0 * math.pi), 1.0) * n
+        return np.interp(x, np.arange(n + 1), np.append(v, v[0]))
+
+    def _pieces(self):
+        n = len(self.samples)
+        return [(i / n, (i + 1) / n, self.samples[i], self.samples[(i + 1) % n]) for i in range(n)]
+
+
+_LAWS = (Fourier, RectangularWave, SampledWave)
+
+
+def _law(name: str, value):
+    """A stiffness law from a law object, a number (constant) or a TOML table."""
+    if isinstance(value, _LAWS):
+        return value
+    if isinstance(value, numbers.Real) and not isinstance(value, bool):
+        return Fourier(mean=value)
+    if not isinstance(value, dict):
+        raise _validate.KindError(f"{name} must be a number or a table ({{mean, cos, sin}}, "
+                                  f"{{low, high, high_fraction, phase}} or {{samples}}), got {value!r}")
+    keys = set(value)
+    try:
+        if keys <= {"mean", "cos", "sin"}:
+            return Fourier(**value)
+        if keys <= {"low", "high", "high_fraction", "phase"} and {"low", "high", "high_fraction"} <= keys:
+            return RectangularWave(**value)
+        if keys == {"samples"}:
+            return SampledWave(tuple(value["samples"]) if hasattr(value["samples"], "__iter__")
+                               and not isinstance(value["samples"], str) else value["samples"])
+    except (TypeError, ValueError) as exc:
+        raise type(exc)(f"{name}: {exc}") from None
+    raise ValueError(f"{name} must be a Fourier series {{mean, cos, sin}}, a rectangular wave "
+                     f"{{low, high, high_fraction, phase}} or {{samples}}, got keys {sorted(keys)}")
+
+
+def _fourier(name: str, value) -> Fourier:
+    if isinstance(value, Fourier):
+        return value
+    if value is None:
+        return Fourier()
+    law = _law(name, value)
+    if not isinstance(law, Fourier):
+        raise ValueError(f"{name} must be a Fourier series {{mean, cos, sin}}, got {value!r}")
+    return law
+
+
+@dataclass(frozen=True)
+class Clearance:
+    """One clearance: direction d (length n), gap (lo, hi), stiffness law k(t), transmission error e(t)."""
+
+    direction: tuple[float, ...]
+    gap: tuple[float, float] = (-1.0, 1.0)
+    stiffness: Fourier | RectangularWave | SampledWave = field(default_factory=lambda: Fourier(mean=1.0))
+    error: Fourier = field(default_factory=Fourier)
+
+    def __post_init__(self):
+        d = _reals("direction", self.direction, allow_empty=False)
+        if not any(d):
+            raise ValueError(f"direction must not be zero, got {list(d)!r}")
+        object.__setattr__(self, "direction", d)
+        gap = self.gap
+        if isinstance(gap, (str, bytes)) or not hasattr(gap, "__len__") or len(gap) != 2:
+            raise ValueError(f"gap must be two numbers [lo, hi], got {gap!r}")
+        lo, hi = gap
+        for label, x in (("gap lo", lo), ("gap hi", hi)):
+            if isinstance(x, bool) or not isinstance(x, numbers.Real) or math.isnan(x):
+                raise _validate.KindError(f"{label} must be a real number (±inf allowed), got {x!r}")
+        lo, hi = float(lo), float(hi)
+        if not lo < hi:
+            raise ValueError(f"gap must have lo < hi (a zero gap is a linear spring: put it in the stiffness "
+                             f"matrix), got [{lo!r}, {hi!r}]")
+        object.__setattr__(self, "gap", (lo, hi))
+        object.__setattr__(self, "stiffness", _law("stiffness", self.stiffness))
+        object.__setattr__(self, "error", _fourier("error", self.error))
+
+
+@dataclass(frozen=True)
+class PiecewiseLinearSystem:
+    """The general model (module docstring): matrices, Ω, forcing per degree of freedom, clearances.
+
+    Parameters
+    ----------
+    mass, damping, stiffness : n x n nested sequences
+        M (symmetric positive definite), C and K (constant; K zero by default, C too).
+    omega : float
+        Ω > 0; the period is T = 2π/Ω.
+    forcing : sequence of Fourier (or TOML tables), one per degree of freedom
+        Missing entries (an empty table) are zero.
+    clearances : sequence of Clearance (at least one, at most ``MAX_CLEARANCES``)
+    start : sequence of 2n reals
+        Default start state (positions, then velocities); zeros by default.
+    output : int
+        Index of the clearance whose d·q − e is the output quantity.
+    name : str
+        A label (presets set it).
+    """
+
+    mass: tuple
+    omega: float
+    clearances: tuple
+    damping: tuple | None = None
+    stiffness: tuple | None = None
+    forcing: tuple = ()
+    start: tuple | None = None
+    output: int = 0
+    name: str = ""
+
+    def __post_init__(self):
+        m = _matrix("mass", self.mass)
+        n = m.shape[0]
+        if np.max(np.abs(m - m.T)) > 1e-12 * max(1.0, float(np.max(np.abs(m)))):
+            raise ValueError(f"mass must be symmetric positive definite, got a non-symmetric matrix {m.tolist()!r}")
+        lam = float(np.min(np.linalg.eigvalsh(m)))
+        if not lam > 0.0:
+            raise ValueError(f"mass must be symmetric positive definite, got eigenvalue {lam:g}")
+        c = np.zeros((n, n)) if self.damping is None else _matrix("damping", self.damping, n)
+        k = np.zeros((n, n)) if self.stiffness is None else _matrix("stiffness", self.stiffness, n)
+        object.__setattr__(self, "mass", _frozen(m))
+        object.__setattr__(self, "damping", _frozen(c))
+        object.__setattr__(self, "stiffness", _frozen(k))
+        object.__setattr__(self, "omega", _validate.positive("omega", self.omega))
+        forcing = tuple(self.forcing) if self.forcing is not None else ()
+        if not forcing:
+            forcing = (Fourier(),) * n
+        if len(forcing) != n:
+            raise ValueError(f"forcing must have one entry per degree of freedom ({n}), got {len(forcing)}")
+        object.__setattr__(self, "forcing", tuple(_fourier(f"forcing[{i}]", f) for i, f in enumerate(forcing)))
+        clearances = tuple(self.clearances)
+        if not 1 <= len(clearances) <= MAX_CLEARANCES:
+            raise ValueError(f"clearances must number 1..{MAX_CLEARANCES}, got {len(clearances)}")
+        checked = []
+        for j, cl in enumerate(clearances):
+            if isinstance(cl, dict):
+                try:
+                    cl = Clearance(**cl)
+                except TypeError as exc:
+                    raise _validate.KindError(f"clearance[{j}]: {exc}") from None
+            if not isinstance(cl, Clearance):
+                raise _validate.KindError(f"clearance[{j}] must be a Clearance, got {cl!r}")
+            if len(cl.direction) != n:
+                raise ValueError(f"clearance[{j}] direction must have length n = {n} (one entry per degree "
+                                 f"of freedom), got {len(cl.direction)}: {list(cl.direction)!r}")
+            checked.append(cl)
+        object.__setattr__(self, "clearances", tuple(checked))
+        start = (0.0,) * (2 * n) if self.start is None else _reals("start", self.start)
+        if len(start) != 2 * n:
+            raise ValueError(f"start must have 2n = {2 * n} entries (positions, then velocities), got {len(start)}")
+        object.__setattr__(self, "start", start)
+        object.__setattr__(self, "output", _validate.count("output", self.output, 0, len(checked) - 1))
+
+    # -- derived quantities ------------------------------------------------------------------
+    @property
+    def n(self) -> int:
+        """Degrees of freedom."""
+        return len(self.mass)
+
+    @property
+    def state_dim(self) -> int:
+        return 2 * self.n
+
+    @property
+    def period(self) -> float:
+        return 2.0 * math.pi / self.omega
+
+    def trace_minv_c(self) -> float:
+        """tr(M⁻¹C): Liouville's formula gives det Φ(T) = exp(−tr(M⁻¹C) T) over one period."""
+        return float(np.trace(np.linalg.solve(np.array(self.mass), np.array(self.damping))))
+
+    def breakpoints(self) -> tuple[float, ...]:
+        """Phase fractions s in [0, 1) where some stiffness law jumps or kinks (0 always included)."""
+        cuts = {0.0}
+        for cl in self.clearances:
+            for s0, _, _, _ in cl.stiffness._pieces():
+                cuts.add(s0 % 1.0)
+        return tuple(sorted(cuts))
+
+    def output_value(self, q, t):
+        """The output quantity d·q − e(t) of clearance ``output`` (q: (..., n) positions)."""
+        cl = self.clearances[self.output]
+        return np.asarray(q, dtype=float) @ np.array(cl.direction) - cl.error(t, self.omega)
+
+    def replace(self, **changes) -> PiecewiseLinearSystem:
+        from dataclasses import replace
+
+        return replace(self, **changes)
+
+    def __repr__(self) -> str:
+        kinds = ",".join(type(c.stiffness).__name__ for c in self.clearances)
+        label = f"{self.name!r}, " if self.name else ""
+        return f"PiecewiseLinearSystem({label}n={self.n}, clearances={len(self.clearances)} [{kinds}], omega={self.omega:g})"
+
+    # -- constructors ------------------------------------------------------------------------
+    @classmethod
+    def from_gear_pair(cls, model, u0: float = 0.0, v0: float = 0.0) -> PiecewiseLinearSystem:
+        """Paper eq. 2 as the instance n = 1, M = 1, C = 2ζ, K = 0, d = 1, gap [−1, 1], k = w, e = 0."""
+        from .model import GearPair
+
+        if not isinstance(model, GearPair):
+            raise _validate.KindError(f"model must be a GearPair, got {type(model).__name__}")
+        w = Fourier(mean=1.0, cos=model.stiffness_cos, sin=model.stiffness_sin)
+        f = Fourier(mean=model.f0, cos=model.forcing_cos, sin=model.forcing_sin)
+        return cls(mass=((1.0,),), damping=((2.0 * model.zeta,),), stiffness=((0.0,),), omega=model.omega,
+                   forcing=(f,), clearances=(Clearance(direction=(1.0,), gap=(-1.0, 1.0), stiffness=w),),
+                   start=(float(u0), float(v0)), name="eq. 2")
+
+
+_SYSTEM_KEYS = {"mass", "damping", "stiffness", "omega", "forcing", "start", "clearance", "output", "name"}
+_CLEARANCE_KEYS = {"direction", "gap", "stiffness", "error"}
+
+
+def system_from_toml(source) -> PiecewiseLinearSystem:
+    """A system from the ``[system]`` table of a TOML file (a path), a TOML string or a parsed dict.
+
+    The table as issue 21 writes it: ``mass``, ``damping``, ``stiffness`` (optional), ``omega``,
+    ``forcing`` (one table per degree of freedom), ``start`` (optional), ``output`` (optional)
+    and one ``[[system.clearance]]`` per clearance with ``direction``, ``gap``, ``stiffness``
+    (a number, {mean, cos, sin}, {low, high, high_fraction, phase} or {samples}) and
+    ``error`` (optional). TOML has no infinity literal other than ``inf``: ``gap = [-inf, 1.0]``.
+    Unknown keys are refused, naming them.
+    """
+    import tomllib
+
+    if isinstance(source, dict):
+        doc = source
+    elif isinstance(source, Path) or (isinstance(source, str) and "\n" not in source and source.endswith(".toml")):
+        with open(source, "rb") as fh:
+            doc = tomllib.load(fh)
+    elif isinstance(source, str):
+        doc = tomllib.loads(source)
+    else:
+        raise _validate.KindError(f"source must be a path, a TOML string or a dict, got {type(source).__name__}")
+    table = doc.get("system", doc if "mass" in doc else None)
+    if not isinstance(table, dict):
+        raise ValueError("a [system] table is needed (mass, damping, omega, forcing, [[system.clearance]])")
+    unknown = set(table) - _SYSTEM_KEYS
+    if unknown:
+        raise ValueError(f"[system] has unknown keys {sorted(unknown)}; known: {sorted(_SYSTEM_KEYS)}")
+    for key in ("mass", "omega", "clearance"):
+        if key not in table:
+            raise ValueError(f"[system] needs {key!r}")
+    clearances = table["clearance"]
+    if isinstance(clearances, dict):
+        clearances = [clearances]
+    parsed = []
+    for j, cl in enumerate(clearances):
+        if not isinstance(cl, dict):
+            raise _validate.KindError(f"[[system.clearance]] {j} must be a table, got {cl!r}")
+        unknown = set(cl) - _CLEARANCE_KEYS
+        if unknown:
+            raise ValueError(f"[[system.clearance]] {j} has unknown keys {sorted(unknown)}; known: "
+                             f"{sorted(_CLEARANCE_KEYS)}")
+        if "direction" not in cl:
+            raise ValueError(f"[[system.clearance]] {j} needs 'direction'")
+        parsed.append(Clearance(direction=cl["direction"], gap=tuple(cl.get("gap", (-1.0, 1.0))),
+                                stiffness=cl.get("stiffness", 1.0), error=cl.get("error")))
+    return PiecewiseLinearSystem(mass=table["mass"], damping=table.get("damping"), stiffness=table.get("stiffness"),
+                                 omega=table["omega"], forcing=tuple(table.get("forcing", ())),
+                                 clearances=tuple(parsed), start=table.get("start"),
+                                 output=table.get("output", 0), name=table.get("name", ""))
+
+
+def kernel_arrays(system: PiecewiseLinearSystem, t0: float):
+    """The arrays of :mod:`gearpair._kernels.general_contract` for runs starting at forcing time ``t0``.
+
+    The stiffness laws' piecewise-linear parts become a table of segments of the period that
+    begins at t0 (elapsed time e in [0, T]): the kernel stops at every segment end, where a
+    law may jump or kink, and inside a segment each law is k = a + b e.
+    """
+    n = system.n
+    m = len(system.clearances)
+    mass = np.array(system.mass)
+    minv = np.linalg.inv(mass)
+    minv_c = np.ascontiguousarray(minv @ np.array(system.damping))
+    minv_k = np.ascontiguousarray(minv @ np.array(system.stiffness))
+    dirs = np.array([cl.direction for cl in system.clearances], dtype=float).reshape(m, n)
+    minv_d = np.ascontiguousarray((minv @ dirs.T).T)
+    gaps = np.array([cl.gap for cl in system.clearances], dtype=float).reshape(m, 2)
+    series = list(system.forcing) + [cl.stiffness for cl in system.clearances] + [cl.error for cl in system.clearances]
+    h = max(1, max(len(s.cos) for s in series), max(len(s.sin) for s in series))
+    four = np.zeros((n + 2 * m, 1 + 2 * h))
+    for r, s in enumerate(series):
+        four[r, gc.MEAN] = s.mean
+        four[r, 1:1 + len(s.cos)] = s.cos
+        four[r, 1 + h:1 + h + len(s.sin)] = s.sin
+    # M⁻¹F: the forcing rows premultiplied (linear in the coefficients).
+    four[:n] = minv @ four[:n]
+    T = system.period
+    s_start = (float(t0) / T) % 1.0
+    rel = sorted({((s - s_start) % 1.0) for s in system.breakpoints()} | {0.0})
+    rel = [r for r in rel if r < 1.0 - 1e-15] + [1.0]
+    seg_e = np.array(rel) * T
+    seg_e[0] = 0.0
+    seg_e[-1] = T
+    n_seg = seg_e.size - 1
+    seg_k = np.zeros((n_seg, m, 2))
+    for j, cl in enumerate(system.clearances):
+        pieces = cl.stiffness._pieces()
+        for sg in range(n_seg):
+            mid = (s_start + 0.5 * (rel[sg] + rel[sg + 1])) % 1.0
+            for s0, s1, k0, k1 in pieces:
+                if s0 <= mid < s1:
+                    # k = k0 + (k1 - k0)(s - s0)/(s1 - s0), s = s_start + e/T (mod 1), unwrapped near mid.
+                    slope = (k1 - k0) / (s1 - s0) / T
+                    s_at_e0 = mid - 0.5 * (rel[sg] + rel[sg + 1])  # s at e = 0 on this segment's branch
+                    seg_k[sg, j, gc.K_CONST] = k0 + (k1 - k0) * (s_at_e0 - s0) / (s1 - s0)
+                    seg_k[sg, j, gc.K_SLOPE] = slope
+                    break
+    return minv_c, minv_k, dirs, minv_d, gaps, four, seg_e, seg_k
