@@ -48,6 +48,7 @@ from . import _validate
 from ._kernels import general_contract as gc
 
 __all__ = ["Fourier", "RectangularWave", "SampledWave", "Clearance", "PiecewiseLinearSystem", "system_from_toml",
+           "system_preset", "SYSTEM_PRESETS",
            "kernel_arrays", "MAX_CLEARANCES"]
 
 # The kernel keeps the last step size of every contact pattern (3**m of them): bounded here.
@@ -480,3 +481,86 @@ def kernel_arrays(system: PiecewiseLinearSystem, t0: float):
                     seg_k[sg, j, gc.K_SLOPE] = slope
                     break
     return minv_c, minv_k, dirs, minv_d, gaps, four, seg_e, seg_k
+
+
+# -- presets (data) --------------------------------------------------------------------------
+# Each a function of no arguments returning a system; docs/models.md describes their sources.
+
+
+def _rectangular_wave() -> PiecewiseLinearSystem:
+    """Eq. 2 at the Fig. 5 parameters (ζ = 0.024, f0 = 0.3, εf1 = 0.075, Ω = 0.61) with the
+    Fourier mesh stiffness replaced by the rectangular single/double contact wave of mean 1:
+    contact ratio 1.6 (double contact 60 % of the mesh period), k = 1.1 there and 0.85 in
+    single contact (0.6·1.1 + 0.4·0.85 = 1). The stiffness levels are chosen here for a
+    mean of 1, not taken from a source."""
+    return PiecewiseLinearSystem(
+        mass=((1.0,),), damping=((0.048,),), stiffness=((0.0,),), omega=0.61,
+        forcing=(Fourier(mean=0.3, cos=(0.075,)),),
+        clearances=(Clearance(direction=(1.0,), gap=(-1.0, 1.0),
+                              stiffness=RectangularWave(low=0.85, high=1.1, high_fraction=0.6, phase=0.0)),),
+        start=(1.3, 0.0), name="rectangular_wave")
+
+
+# 3 DOF: q = (p, g, x), p and g the pinion's and the gear's bearing displacements along the
+# line of action, x the relative torsional displacement (r_p θ_p − r_g θ_g); the mesh deflection
+# is x − p + g. The structure (mesh backlash plus a radial clearance in each bearing, both with
+# piecewise-linear stiffness) is that of Kahraman & Singh, J. Sound Vib. 146 (1991); the numbers
+# below are chosen here in normalized form (lengths by the half mesh backlash, time by the mesh
+# natural frequency), NOT taken from that paper.
+_BEARING_D = (-1.0, 1.0, 1.0)
+
+
+def _bearings_3dof() -> PiecewiseLinearSystem:
+    d = np.array(_BEARING_D)
+    # Bearings: damping and a soft support (K) in parallel with each radial clearance; mesh damping on x − p + g.
+    damping = np.diag([0.04, 0.05, 0.0]) + 0.02 * np.outer(d, d)
+    return PiecewiseLinearSystem(
+        mass=((1.0, 0.0, 0.0), (0.0, 1.5, 0.0), (0.0, 0.0, 0.5)), damping=damping,
+        stiffness=((0.6, 0.0, 0.0), (0.0, 0.8, 0.0), (0.0, 0.0, 0.0)), omega=0.9,
+        forcing=(Fourier(), Fourier(), Fourier(mean=0.1, cos=(0.2,))),
+        clearances=(Clearance(direction=_BEARING_D, gap=(-1.0, 1.0),
+                              stiffness=RectangularWave(low=0.85, high=1.1, high_fraction=0.6)),
+                    Clearance(direction=(1.0, 0.0, 0.0), gap=(-0.5, 0.5), stiffness=Fourier(mean=2.0)),
+                    Clearance(direction=(0.0, 1.0, 0.0), gap=(-0.5, 0.5), stiffness=Fourier(mean=2.0))),
+        start=(0.1, 0.0, 1.2, 0.0, 0.0, 0.0), name="bearings_3dof")
+
+
+def _shaft_inertias() -> PiecewiseLinearSystem:
+    """4 DOF torsional: motor, pinion, gear, load as equivalent translations on the line of
+    action, q = (m, p, g, l); shafts motor–pinion and gear–load are linear springs (K) with
+    damping, the mesh deflection p − g has the backlash, the rectangular wave and a static
+    transmission error e(t) = 0.05 cos Ωt. The motor torque f0 = 0.2 (plus a 0.05 ripple at Ω)
+    balances the load's mean torque; a viscous load (0.01) removes the rigid-body drift of the
+    velocities (positions keep their neutral rigid shift: one Floquet multiplier is 1). Numbers
+    chosen here, in the normalization of eq. 2 (mesh backlash 2, mesh natural frequency 1)."""
+    k1, k2, c1, c2 = 0.5, 0.4, 0.01, 0.01
+    K = np.zeros((4, 4))
+    C = np.zeros((4, 4))
+    for (a, b), k, c in (((0, 1), k1, c1), ((2, 3), k2, c2)):
+        for (i, j), s in (((a, a), 1), ((b, b), 1), ((a, b), -1), ((b, a), -1)):
+            K[i, j] += s * k
+            C[i, j] += s * c
+    C[3, 3] += 0.01
+    C[1, 1] += 0.02  # mesh damping shared by pinion and gear bearings-free torsion (kept diagonal)
+    C[2, 2] += 0.02
+    return PiecewiseLinearSystem(
+        mass=np.diag([2.0, 0.5, 0.8, 3.0]), damping=C, stiffness=K, omega=0.7,
+        forcing=(Fourier(mean=0.2, cos=(0.05,)), Fourier(), Fourier(), Fourier(mean=-0.2)),
+        clearances=(Clearance(direction=(0.0, 1.0, -1.0, 0.0), gap=(-1.0, 1.0),
+                              stiffness=RectangularWave(low=0.85, high=1.1, high_fraction=0.6),
+                              error=Fourier(cos=(0.05,))),),
+        start=(0.0, 1.3, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0), name="shaft_inertias")
+
+
+SYSTEM_PRESETS = {"rectangular_wave": _rectangular_wave, "bearings_3dof": _bearings_3dof,
+                  "shaft_inertias": _shaft_inertias}
+
+
+def system_preset(name: str) -> PiecewiseLinearSystem:
+    """A general-model preset by name (:data:`SYSTEM_PRESETS`; sources in docs/models.md).
+
+    ``"fig5"`` and every eq. 2 preset of :mod:`gearpair.presets` are available as
+    ``PiecewiseLinearSystem.from_gear_pair(gearpair.preset(name))``.
+    """
+    _validate.choice("name", name, tuple(SYSTEM_PRESETS))
+    return SYSTEM_PRESETS[name]()
