@@ -511,13 +511,16 @@ _BEARING_D = (-1.0, 1.0, 1.0)
 
 
 def _bearings_3dof() -> PiecewiseLinearSystem:
+    """At Ω = 1 a period-1 orbit on which every clearance opens and closes (4, 2 and 4 crossings
+    a period); at Ω = 0.7 (``.replace(omega=0.7)``) the motion is irregular (not periodic to 8
+    periods after 300)."""
     d = np.array(_BEARING_D)
     # Bearings: damping and a soft support (K) in parallel with each radial clearance; mesh damping on x − p + g.
     damping = np.diag([0.04, 0.05, 0.0]) + 0.02 * np.outer(d, d)
     return PiecewiseLinearSystem(
         mass=((1.0, 0.0, 0.0), (0.0, 1.5, 0.0), (0.0, 0.0, 0.5)), damping=damping,
-        stiffness=((0.6, 0.0, 0.0), (0.0, 0.8, 0.0), (0.0, 0.0, 0.0)), omega=0.9,
-        forcing=(Fourier(), Fourier(), Fourier(mean=0.1, cos=(0.2,))),
+        stiffness=((0.6, 0.0, 0.0), (0.0, 0.8, 0.0), (0.0, 0.0, 0.0)), omega=1.0,
+        forcing=(Fourier(), Fourier(), Fourier(mean=0.3, cos=(0.3,))),
         clearances=(Clearance(direction=_BEARING_D, gap=(-1.0, 1.0),
                               stiffness=RectangularWave(low=0.85, high=1.1, high_fraction=0.6)),
                     Clearance(direction=(1.0, 0.0, 0.0), gap=(-0.5, 0.5), stiffness=Fourier(mean=2.0)),

@@ -1,0 +1,270 @@
+"""The general piecewise-linear model of issue 21 (phase 1): the model, its DOP853 kernel, shooting, Floquet.
+
+Each test compares against something independent: scipy (tests/scipy_general_reference.py,
+which does not import gearpair), a closed form, Liouville's formula, or the eq. 2 path.
+"""
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import scipy.linalg
+
+import gearpair
+from gearpair.general import find_system_orbit, integrate_system, simulate_system
+from gearpair.integrate import integrate
+from gearpair.periodic.shooting import find_orbit
+from gearpair.systems import (Clearance, Fourier, PiecewiseLinearSystem, RectangularWave, SampledWave,
+                              system_from_toml, system_preset)
+
+sys.path.insert(0, str(Path(__file__).parent))
+import scipy_general_reference as ref  # noqa: E402
+
+# scipy periods: 300 periods of the pure-Python reference take about 30 s per model on this
+# machine (1.8 s per 20 periods); 40 periods cover the transient with all its contacts (the
+# 3-DOF model's bearing clearances close and open there) at a few seconds each.
+SCIPY_PERIODS = 40
+
+
+@pytest.fixture(scope="module")
+def fig5():
+    return gearpair.preset("fig5")
+
+
+def test_eq2_as_a_system_is_the_eq2_kernel_to_the_bit(fig5):
+    # Same tableau, step control, scans and switching: the floating-point operations coincide
+    # (with and without the variational equations), so the states and the work are identical.
+    s = PiecewiseLinearSystem.from_gear_pair(fig5)
+    for y0 in ([1.3, 0.0], [0.0, 0.5], [0.0, 0.5, 1.0, 0.0, 0.0, 1.0]):
+        y0 = np.array(y0)
+        a = integrate(fig5, y0, 0.0, 30, rtol=1e-10, atol=1e-12, max_steps=10**7, integrator="dop853")
+        b = integrate_system(s, y0, 0.0, 30, rtol=1e-10, atol=1e-12)
+        np.testing.assert_array_equal(a.strobe, b.strobe)
+        np.testing.assert_array_equal(a.u_max, b.z_max)
+        np.testing.assert_array_equal(a.crossing_t, b.crossing_t)
+        np.testing.assert_array_equal(a.stats, b.stats)
+
+
+@pytest.mark.parametrize("guess", [(1.3, 0.0), (0.0, 0.5)])
+def test_eq2_orbits_and_multipliers_against_the_propagator(fig5, guess):
+    # The propagator is an independent integrator (exact propagators, accurate to rounding);
+    # shooting converges to 1e-10, so the states agree to that and the multipliers to ~1e-10 too.
+    o = find_orbit(fig5, *guess, integrator="propagator")
+    p = find_system_orbit(PiecewiseLinearSystem.from_gear_pair(fig5), guess)
+    assert o.converged and p.converged
+    np.testing.assert_allclose(p.state, [o.u0, o.v0], rtol=0, atol=1e-10)
+    np.testing.assert_allclose(np.sort_complex(p.multipliers), np.sort_complex(o.multipliers), rtol=0, atol=1e-10)
+    assert p.liouville_error < 1e-10
+
+
+FIG5_TOML = """
+[system]
+mass = [[1.0]]
+damping = [[0.048]]
+omega = 0.61
+forcing = [{mean = 0.3, cos = [0.075]}]
+start = [1.3, 0.0]
+[[system.clearance]]
+direction = [1.0]
+gap = [-1.0, 1.0]
+stiffness = {mean = 1.0, cos = [0.06]}
+"""
+
+
+def test_fig5_as_a_system_file_gives_the_presets_orbit(fig5):
+    o = find_orbit(fig5, 1.3, 0.0, integrator="dop853")
+    p = find_system_orbit(system_from_toml(FIG5_TOML))
+    np.testing.assert_allclose(p.state, [o.u0, o.v0], rtol=0, atol=1e-10)
+    np.testing.assert_allclose(p.multipliers, o.multipliers, rtol=0, atol=1e-10)
+
+
+def test_the_issues_system_table_reads():
+    s = system_from_toml("""
+[system]
+mass = [[1.0, 0.0], [0.0, 2.0]]
+damping = [[0.05, 0.0], [0.0, 0.1]]
+stiffness = [[0.0, 0.0], [0.0, 3.0]]
+omega = 0.61
+forcing = [{mean = 0.3, cos = [0.075]}, {}]
+start = [1.3, 0.0, 0.0, 0.0]
+[[system.clearance]]
+direction = [1.0, -1.0]
+gap = [-1.0, 1.0]
+stiffness = {low = 0.85, high = 1.1, high_fraction = 0.6, phase = 0.0}
+error = {cos = [0.01]}
+""")
+    assert s.n == 2 and isinstance(s.clearances[0].stiffness, RectangularWave)
+    assert s.clearances[0].error.cos == (0.01,)
+    o = find_system_orbit(s)
+    # Liouville holds whatever the orbit; with C diagonal tr(M⁻¹C) = 0.05 + 0.05.
+    assert o.converged and o.liouville_error < 1e-9
+    assert math.isclose(o.liouville, math.exp(-0.1 * 2 * math.pi / 0.61), rel_tol=1e-14)
+
+
+def _rect_reference_args():
+    return ([[1.0]], [[0.048]], [[0.0]], 0.61, [ref.fourier(0.3, (0.075,))],
+            [dict(d=[1.0], lo=-1.0, hi=1.0, k=ref.rectangular(0.85, 1.1, 0.6, 0.25))])
+
+
+def test_rectangular_wave_against_scipy_stopping_at_the_jumps():
+    # Phase 0.25 puts both jumps inside the period; the start (0, 0.5) rattles through the backlash
+    # (both sides), so crossings and jumps interleave. Both integrate at 1e-12; 1e-8 after
+    # SCIPY_PERIODS leaves four decades for the growth of rounding along a damped transient.
+    rw = RectangularWave(low=0.85, high=1.1, high_fraction=0.6, phase=0.25)
+    s = PiecewiseLinearSystem(mass=[[1.0]], damping=[[0.048]], omega=0.61, forcing=[Fourier(0.3, (0.075,))],
+                              clearances=[Clearance((1.0,), (-1.0, 1.0), rw)])
+    y0 = np.array([0.0, 0.5])
+    out = integrate_system(s, y0, 0.0, SCIPY_PERIODS, rtol=1e-12, atol=1e-12)
+    y_ref, crossings = ref.integrate(*_rect_reference_args(), y0, SCIPY_PERIODS)
+    assert len(crossings) == len(out.crossing_t) > 10
+    np.testing.assert_allclose(out.crossing_t, [c[0] for c in crossings], rtol=0, atol=1e-8)
+    np.testing.assert_allclose(out.y_end, y_ref, rtol=0, atol=1e-8)
+
+
+def test_three_dof_bearing_model_against_scipy():
+    s = system_preset("bearings_3dof")
+    y0 = np.array(s.start)
+    out = integrate_system(s, y0, 0.0, SCIPY_PERIODS, rtol=1e-12, atol=1e-12)
+    cls = [dict(d=cl.direction, lo=cl.gap[0], hi=cl.gap[1],
+                k=(ref.rectangular(cl.stiffness.low, cl.stiffness.high, cl.stiffness.high_fraction, cl.stiffness.phase)
+                   if isinstance(cl.stiffness, RectangularWave) else ref.fourier(cl.stiffness.mean)))
+           for cl in s.clearances]
+    y_ref, crossings = ref.integrate(s.mass, s.damping, s.stiffness, s.omega,
+                                     [ref.fourier(f.mean, f.cos, f.sin) for f in s.forcing], cls, y0, SCIPY_PERIODS)
+    assert {c[1] for c in crossings} == {0, 1, 2}  # every clearance switches
+    assert [(j, side) for _, j, side in crossings] == list(zip(out.crossing_clearance, out.crossing_side))
+    np.testing.assert_allclose(out.y_end, y_ref, rtol=0, atol=1e-8)
+
+
+def test_sampled_stiffness_and_transmission_error_against_scipy():
+    # A sampled (piecewise-linear) law: kinks, not jumps; and a transmission error e(t) that
+    # moves the switching surfaces in time.
+    samples = (1.0, 1.2, 0.9, 0.8, 1.1)
+    s = PiecewiseLinearSystem(mass=[[1.0, 0.0], [0.0, 2.0]], damping=[[0.05, 0.0], [0.0, 0.1]],
+                              stiffness=[[0.0, 0.0], [0.0, 3.0]], omega=0.61,
+                              forcing=[Fourier(0.3, (0.075,)), Fourier()],
+                              clearances=[Clearance((1.0, -1.0), (-1.0, 1.0), SampledWave(samples), Fourier(0.0, (0.1,)))])
+    y0 = np.array([0.5, 0.0, 0.4, 0.0])
+    n_p = 20
+    out = integrate_system(s, y0, 0.0, n_p, rtol=1e-12, atol=1e-12)
+    y_ref, crossings = ref.integrate(s.mass, s.damping, s.stiffness, s.omega,
+                                     [ref.fourier(0.3, (0.075,)), ref.fourier()],
+                                     [dict(d=(1.0, -1.0), lo=-1.0, hi=1.0, k=ref.sampled(samples),
+                                           e=ref.fourier(0.0, (0.1,)))], y0, n_p)
+    assert len(crossings) == len(out.crossing_t) > 4
+    np.testing.assert_allclose(out.y_end, y_ref, rtol=0, atol=1e-8)
+
+
+def _linear_system():
+    M = np.array([[2.0, 0.3, 0.0], [0.3, 1.0, 0.1], [0.0, 0.1, 1.5]])
+    C = np.array([[0.1, -0.02, 0.0], [-0.02, 0.08, 0.0], [0.0, 0.0, 0.05]])
+    K = np.array([[3.0, -1.0, 0.0], [-1.0, 2.0, -0.5], [0.0, -0.5, 1.0]])
+    forcing = [Fourier(0.2, (0.3, 0.05), (0.1,)), Fourier(), Fourier(-0.1, (), (0.0, 0.2))]
+    s = PiecewiseLinearSystem(mass=M, damping=C, stiffness=K, omega=0.8, forcing=forcing,
+                              clearances=[Clearance((1.0, -1.0, 0.0), (-math.inf, math.inf), Fourier(1.0))])
+    return s, M, C, K
+
+
+def _closed_form(s, M, C, K, t):
+    # Harmonic balance of M q'' + C q' + K q = F: q = K⁻¹F̄ + Re Σ X_n e^{inΩt},
+    # X_n = (K − (nΩ)²M + i nΩ C)⁻¹ (a_n − i b_n).
+    mean = np.linalg.solve(K, [f.mean for f in s.forcing])
+    q = np.tile(mean, (len(t), 1)).astype(complex)
+    v = np.zeros_like(q)
+    for n in (1, 2):
+        a = np.array([f.cos[n - 1] if len(f.cos) >= n else 0.0 for f in s.forcing])
+        b = np.array([f.sin[n - 1] if len(f.sin) >= n else 0.0 for f in s.forcing])
+        w = n * s.omega
+        X = np.linalg.solve(K - w * w * M + 1j * w * C, a - 1j * b)
+        ph = np.exp(1j * w * np.asarray(t))[:, None]
+        q += X[None, :] * ph
+        v += 1j * w * X[None, :] * ph
+    return np.concatenate([q.real, v.real], axis=1)
+
+
+def test_linear_model_without_contact_against_its_closed_form():
+    s, M, C, K = _linear_system()
+    T = s.period
+    y0 = _closed_form(s, M, C, K, [0.0])[0]
+    tr = simulate_system(s, y0, periods=5, samples_per_period=16, rtol=1e-12, atol=1e-14)
+    # On the periodic solution the error stays at the integration's tolerance (1e-12 per unit).
+    np.testing.assert_allclose(tr.y, _closed_form(s, M, C, K, tr.t), rtol=0, atol=1e-10)
+    o = find_system_orbit(s, y0 + 0.1)
+    np.testing.assert_allclose(o.state, y0, rtol=0, atol=1e-10)
+    # The monodromy of a constant-coefficient system is expm(A T).
+    n = 3
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
+    np.testing.assert_allclose(o.monodromy, scipy.linalg.expm(A * T), rtol=0, atol=1e-10)
+    assert o.liouville_error < 1e-11
+
+
+@pytest.mark.parametrize("name", ["rectangular_wave", "bearings_3dof", "shaft_inertias"])
+def test_presets_orbits_obey_liouville(name):
+    s = system_preset(name)
+    tr = simulate_system(s, transient=100, periods=1, samples_per_period=0)
+    o = find_system_orbit(s, tr.strobe[-1])
+    assert o.converged
+    assert o.multipliers.size == s.state_dim
+    # det Φ = exp(−tr(M⁻¹C) T): the product of 2n multipliers of size ~0.5-1, computed from a
+    # monodromy accurate to ~1e-11, is good to a few 1e-12 relative.
+    assert o.liouville_error < 1e-9
+
+
+def _rect_fourier(low, high, frac, phase, order):
+    n = np.arange(1, order + 1)
+    a = (np.sin(2 * np.pi * n * (phase + frac)) - np.sin(2 * np.pi * n * phase)) / (np.pi * n)
+    b = (np.cos(2 * np.pi * n * phase) - np.cos(2 * np.pi * n * (phase + frac))) / (np.pi * n)
+    return Fourier(low + (high - low) * frac, tuple((high - low) * a), tuple((high - low) * b))
+
+
+def test_rectangular_wave_is_the_limit_of_its_fourier_series():
+    # The orbit (in contact throughout) of the rectangular wave, against those of its Fourier
+    # series truncated at growing order: the state on the section converges (the response
+    # integrates the stiffness, so the truncation's ringing averages out, error ~ 1/order).
+    base = system_preset("rectangular_wave")
+    exact = find_system_orbit(base)
+    law = base.clearances[0].stiffness
+    errors = []
+    for order in (5, 20, 80):
+        cl = Clearance((1.0,), (-1.0, 1.0), _rect_fourier(law.low, law.high, law.high_fraction, law.phase, order))
+        o = find_system_orbit(base.replace(clearances=(cl,)))
+        errors.append(float(np.max(np.abs(o.state - exact.state))))
+    assert errors[0] > errors[1] > errors[2]
+    assert errors[2] < 0.1 * errors[0]
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(mass=[[1.0, 0.0], [0.0, -1.0]]), "mass must be symmetric positive definite, got eigenvalue -1"),
+    (dict(clearances=[Clearance((1.0,))]), "clearance[0] direction must have length n = 2"),
+    (dict(omega=0.0), "omega must be finite and > 0, got 0.0"),
+    (dict(start=[1.0, 0.0]), "start must have 2n = 4 entries"),
+])
+def test_bad_systems_are_refused_naming_the_rule(kwargs, message):
+    args = dict(mass=[[1.0, 0.0], [0.0, 2.0]], omega=0.6, clearances=[Clearance((1.0, -1.0))])
+    args.update(kwargs)
+    with pytest.raises(ValueError) as info:
+        PiecewiseLinearSystem(**args)
+    assert message in str(info.value)
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda: Clearance((1.0,), (1.0, -1.0)), "gap must have lo < hi"),
+    (lambda: RectangularWave(0.85, 1.1, 1.2), "high_fraction must be in (0, 1), got 1.2"),
+    (lambda: RectangularWave(0.85, 1.1, 0.0), "high_fraction must be in (0, 1), got 0.0"),
+    (lambda: SampledWave((1.0, float("nan"))), "samples[1] must be finite, got nan"),
+    (lambda: Clearance((0.0, 0.0)), "direction must not be zero"),
+])
+def test_bad_laws_and_clearances_are_refused(make, message):
+    with pytest.raises(ValueError) as info:
+        make()
+    assert message in str(info.value)
+
+
+def test_bad_toml_is_refused_naming_the_key():
+    with pytest.raises(ValueError, match="stiffness: high_fraction must be in"):
+        system_from_toml(FIG5_TOML.replace("stiffness = {mean = 1.0, cos = [0.06]}",
+                                           "stiffness = {low = 0.8, high = 1.1, high_fraction = 1.5}"))
+    with pytest.raises(ValueError, match="unknown keys \\['masses'\\]"):
+        system_from_toml(FIG5_TOML.replace("mass = [[1.0]]", "mass = [[1.0]]\nmasses = 1"))
