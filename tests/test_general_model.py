@@ -268,3 +268,49 @@ def test_bad_toml_is_refused_naming_the_key():
                                            "stiffness = {low = 0.8, high = 1.1, high_fraction = 1.5}"))
     with pytest.raises(ValueError, match="unknown keys \\['masses'\\]"):
         system_from_toml(FIG5_TOML.replace("mass = [[1.0]]", "mass = [[1.0]]\nmasses = 1"))
+
+
+def test_eq2_trajectory_against_the_propagator(fig5):
+    # DOP853 at 1e-12 against the propagator (exact to rounding) over 30 periods from a start that
+    # rattles through the backlash: the states agree to the DOP853 tolerance grown along the run.
+    y0 = np.array([0.0, 0.5])
+    a = integrate(fig5, y0, 0.0, 30, rtol=1e-12, atol=1e-12, max_steps=10**7, integrator="propagator")
+    b = integrate_system(PiecewiseLinearSystem.from_gear_pair(fig5), y0, 0.0, 30, rtol=1e-12, atol=1e-12)
+    assert a.integrator == "propagator"
+    np.testing.assert_allclose(b.strobe, a.strobe, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(b.crossing_t, a.crossing_t, rtol=0, atol=1e-10)
+
+
+def test_a_section_phase_and_a_tail_meet_the_same_orbit():
+    # The breakpoint table is rebuilt for a start at t0 = phase/Ω; the orbit on the section at
+    # phase φ must be the phase-0 orbit carried a tail φ/Ω forward (a partial period), and the
+    # multipliers, conjugate matrices' eigenvalues, the same.
+    s = system_preset("bearings_3dof")
+    o0 = find_system_orbit(s, simulate_system(s, transient=100, periods=1, samples_per_period=0).strobe[-1])
+    phase = 2.0
+    carried = integrate_system(s, o0.state, 0.0, 0, phase / s.omega, rtol=1e-12, atol=1e-12).y_end
+    o1 = find_system_orbit(s, carried + 1e-6, phase=phase)
+    assert o0.converged and o1.converged
+    np.testing.assert_allclose(o1.state, carried, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(np.sort_complex(o1.multipliers), np.sort_complex(o0.multipliers), rtol=0, atol=1e-9)
+    assert o1.liouville_ok
+    np.testing.assert_allclose(o1.contact.fractions, o0.contact.fractions, rtol=0, atol=1e-9)
+
+
+def test_results_report_the_contact_pattern_of_every_clearance():
+    # The kernel's time on each side of each clearance, against the share of dense samples on
+    # each side (256 a period: a share is good to about 1/256 per crossing of the period).
+    s = system_preset("bearings_3dof")
+    tr = simulate_system(s, transient=100, periods=4, samples_per_period=256)
+    assert tr.y.shape == (4 * 256 + 1, 6) and tr.strobe.shape == (5, 6)
+    np.testing.assert_allclose(tr.contact.fractions.sum(axis=1), 1.0, rtol=1e-12)
+    z_all = tr.y[:-1, :3] @ np.array([cl.direction for cl in s.clearances]).T
+    for j, cl in enumerate(s.clearances):
+        lo, hi = cl.gap
+        share = [np.mean(z_all[:, j] <= lo), np.mean((lo < z_all[:, j]) & (z_all[:, j] < hi)), np.mean(z_all[:, j] >= hi)]
+        np.testing.assert_allclose(tr.contact.fractions[j], share, rtol=0, atol=5 / 256)
+        assert tr.contact.sides_visited[j] == tuple(s - 1 for s in range(3) if share[s] > 0)
+    assert np.bincount(tr.crossing_clearance, minlength=3).tolist() == [16, 8, 16]  # 4, 2, 4 a period
+    # the output quantity is the first clearance's d·q − e at the samples, within its extremes
+    np.testing.assert_allclose(tr.z, z_all[:, 0].tolist() + [tr.z[-1]], rtol=0, atol=1e-15)
+    assert np.min(tr.z_min) <= np.min(tr.z) and np.max(tr.z) <= np.max(tr.z_max)

@@ -19,7 +19,7 @@ from . import _validate
 from ._kernels.contract import COUNTER_NAMES
 from ._kernels.general import integrate_general
 from .encoding import Status
-from .system_results import ContactPattern, SystemOrbit, SystemTrajectory
+from .system_results import LIOUVILLE_RTOL, ContactPattern, SystemOrbit, SystemTrajectory
 from .systems import PiecewiseLinearSystem, kernel_arrays
 
 __all__ = ["integrate_system", "simulate_system", "system_map", "find_system_orbit", "SystemIntegration"]
@@ -70,7 +70,8 @@ def integrate_system(system: PiecewiseLinearSystem, y0, t0: float, n_periods: in
     return SystemIntegration(Status.from_code(out[0]), *out[1:])
 
 
-def _contact(dwell: np.ndarray, crossing_clearance, crossing_side, start_sides) -> ContactPattern:
+def _contact(dwell: np.ndarray) -> ContactPattern:
+    """The contact pattern from the kernel's time on each side of each clearance."""
     total = dwell.sum(axis=1, keepdims=True)
     fractions = np.divide(dwell, total, out=np.zeros_like(dwell), where=total > 0)
     visited = tuple(tuple(sorted({int(s) for s, on in zip((-1, 0, 1), fractions[j]) if on > 0}))
@@ -111,7 +112,7 @@ def simulate_system(system: PiecewiseLinearSystem, start=None, *, transient: int
     return SystemTrajectory(
         system=system, t=t, y=out.samples, z=z, strobe=out.strobe, z_min=out.z_min, z_max=out.z_max,
         crossing_t=out.crossing_t + t0, crossing_clearance=out.crossing_clearance,
-        crossing_side=out.crossing_side, contact=_contact(out.dwell, out.crossing_clearance, out.crossing_side, None),
+        crossing_side=out.crossing_side, contact=_contact(out.dwell),
         status=out.status, stats=dict(zip(COUNTER_NAMES, (int(x) for x in out.stats))))
 
 
@@ -189,7 +190,7 @@ def find_system_orbit(system: PiecewiseLinearSystem, guess=None, *, period: int 
     if converged:
         _, M, out = system_map(system, y, period, phase, jacobian=True)
         z_min, z_max = float(np.min(out.z_min)), float(np.max(out.z_max))
-        contact = _contact(out.dwell, out.crossing_clearance, out.crossing_side, None)
+        contact = _contact(out.dwell)
     if np.all(np.isfinite(M)):
         mult = np.linalg.eigvals(M).astype(complex)
         mult = mult[np.argsort(-np.abs(mult), kind="stable")]
@@ -198,6 +199,9 @@ def find_system_orbit(system: PiecewiseLinearSystem, guess=None, *, period: int 
         mult = np.full(nn, np.nan + 0j)
         det = math.nan
     liouville = math.exp(-system.trace_minv_c() * period * system.period)
+    # Liouville's formula checked on every result: a monodromy that breaks it is not trusted.
+    if converged and not abs(det - liouville) <= LIOUVILLE_RTOL * abs(liouville):
+        message += f"; Liouville check failed (det {det:.6e} against exp(-tr(M^-1 C) nT) = {liouville:.6e})"
     return SystemOrbit(system=system, state=y, period=period, phase=phase, multipliers=mult, monodromy=M, det=det,
                        liouville=liouville, z_min=z_min, z_max=z_max, contact=contact, converged=bool(converged),
                        iterations=int(iterations), residual=float(res), message=message)

@@ -13,7 +13,11 @@ import numpy as np
 
 from .encoding import Status
 
-__all__ = ["ContactPattern", "SystemTrajectory", "SystemOrbit"]
+__all__ = ["ContactPattern", "SystemTrajectory", "SystemOrbit", "LIOUVILLE_RTOL"]
+
+# det Φ against exp(−tr(M⁻¹C) nT), relative: the variational equations at 1e-12 keep it to
+# ~1e-11 on the presets; 1e-8 flags a monodromy gone wrong (a missed switch), not rounding.
+LIOUVILLE_RTOL = 1e-8
 
 
 @dataclass(frozen=True, repr=False)
@@ -93,6 +97,11 @@ class SystemOrbit:
     @property
     def liouville_error(self) -> float:
         return abs(self.det - self.liouville) / abs(self.liouville)
+
+    @property
+    def liouville_ok(self) -> bool:
+        """Whether det Φ equals exp(−tr(M⁻¹C) nT) to :data:`LIOUVILLE_RTOL`."""
+        return bool(self.liouville_error <= LIOUVILLE_RTOL)
 
     @property
     def stable(self) -> bool:
