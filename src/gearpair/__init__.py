@@ -36,6 +36,12 @@ _EXPORTS = {
     "with_parameter": "system",
     "PARAMETERS": "system",
     "open": "io.datasets",
+    # issue 21: the general piecewise-linear model (phase 1: DOP853, shooting, Floquet)
+    "PiecewiseLinearSystem": "systems",
+    "system_preset": "systems",
+    "system_from_toml": "systems",
+    "simulate_system": "general",
+    "find_system_orbit": "general",
 }
 
 __all__ = sorted(_EXPORTS)
