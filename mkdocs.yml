@@ -46,5 +46,6 @@ nav:
       - Periodic motions: periodic.md
       - The paper's method: analytic.md
       - Gear pairs in an engineer's terms: gears.md
+      - General gear models: models.md
       - Reproducing the paper: reproduce.md
   - Changelog: changelog.md

@@ -73,11 +73,22 @@ stiffness = {mean = 1.0, cos = [0.06]}
 """
 
 
-def test_fig5_as_a_system_file_gives_the_presets_orbit(fig5):
-    o = find_orbit(fig5, 1.3, 0.0, integrator="dop853")
-    p = find_system_orbit(system_from_toml(FIG5_TOML))
+FIG5_FILE = Path(__file__).parent.parent / "docs" / "examples" / "fig5-system.toml"
+
+
+@pytest.mark.parametrize("guess", [(1.3, 0.0), (0.0, 0.5), (-1.2, 0.3)])
+def test_fig5_as_a_system_file_gives_the_presets_orbits(fig5, guess):
+    # The three period-1 motions of Fig. 5 (types I, II, III): the file's orbits and multipliers
+    # against the preset's by the propagator (an independent integrator, exact to rounding);
+    # both shoot to 1e-10.
+    system = system_from_toml(FIG5_FILE)
+    assert system == PiecewiseLinearSystem.from_gear_pair(fig5, *system.start).replace(name=system.name)
+    o = find_orbit(fig5, *guess, integrator="propagator")
+    p = find_system_orbit(system, guess)
+    assert o.converged and p.converged
     np.testing.assert_allclose(p.state, [o.u0, o.v0], rtol=0, atol=1e-10)
-    np.testing.assert_allclose(p.multipliers, o.multipliers, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(np.sort_complex(p.multipliers), np.sort_complex(o.multipliers), rtol=0, atol=1e-10)
+    assert math.isclose(p.z_max, o.u_max, abs_tol=1e-10) and math.isclose(p.z_min, o.u_min, abs_tol=1e-10)
 
 
 def test_the_issues_system_table_reads():
