@@ -22,9 +22,10 @@ from gearpair.systems import (Clearance, Fourier, PiecewiseLinearSystem, Rectang
 sys.path.insert(0, str(Path(__file__).parent))
 import scipy_general_reference as ref  # noqa: E402
 
-# scipy periods: 300 periods of the pure-Python reference take about 30 s per model on this
-# machine (1.8 s per 20 periods); 40 periods cover the transient with all its contacts (the
-# 3-DOF model's bearing clearances close and open there) at a few seconds each.
+# scipy periods: 300 periods of the pure-Python reference take 136 s on the 3-DOF preset on this
+# machine (measured once: the states then agree to 5.5e-11, 2981 crossings alike), too slow for
+# the suite; 40 periods cover the transient with all its contacts (every clearance of the 3-DOF
+# model opens and closes there) in a few seconds.
 SCIPY_PERIODS = 40
 
 

@@ -39,7 +39,7 @@ import math
 
 import numpy as np
 
-from ._jit import jit, refresh_stale_cache
+from ._jit import jit, jit_inline, refresh_stale_cache
 from .contract import (CHATTERING, CROSSINGS, DENSE, MAX_STEPS, N_COUNTERS, NOT_FINITE, REJECTED, RHS_EVALS,
                        STEP_TOO_SMALL, STEPS, SUCCESS)
 from .dop853 import dense_component
@@ -56,9 +56,10 @@ _ROOT_XTOL = 1e-14
 _MAX_ROOT_ITER = 60
 
 
-@jit
+@jit_inline
 def _fill_four(c1, s1, four, fv):
-    """Every Fourier row of ``four`` at the instant where cos Ωt = c1, sin Ωt = s1, into fv."""
+    """Every Fourier row of ``four`` at the instant where cos Ωt = c1, sin Ωt = s1, into fv (the
+    driver leaves out the transmission errors' rows when all are zero: fv keeps zeros there)."""
     n_h = (four.shape[1] - 1) // 2
     for r in range(four.shape[0]):
         acc = four[r, MEAN]
@@ -89,7 +90,7 @@ def _row_derivs(four, r, t, omega):
     return val, d1, d2
 
 
-@jit
+@jit_inline
 def _rhs(e, fv, y, side, sg, minv_c, minv_k, dirs, minv_d, gaps, seg_k, kt, out):
     """dy/dt in contact pattern ``side`` at elapsed time e (segment sg), the Fourier rows in fv."""
     m = dirs.shape[0]
@@ -256,7 +257,7 @@ def _z_root(F, y, j, deriv, target, lo, hi, f_lo, f_hi, t, h, omega, dirs, four,
     return lo
 
 
-@jit
+@jit_inline
 def _z_state(y, j, t, omega, dirs, four, has_err, acc_row):
     """z_j, z_j', z_j'' of state y at time t (accelerations from ``acc_row``: dy/dt)."""
     n = dirs.shape[1]
@@ -276,7 +277,7 @@ def _z_state(y, j, t, omega, dirs, four, has_err, acc_row):
     return z, zd, zdd
 
 
-@jit
+@jit_inline
 def _boundary_gap(side, za, zb, lo, hi):
     """Distance from the z-interval [za, zb] to the bound(s) of ``side``."""
     a = min(za, zb)
@@ -288,7 +289,7 @@ def _boundary_gap(side, za, zb, lo, hi):
     return min(hi - b, a - lo)
 
 
-@jit
+@jit_inline
 def _exits(side, z, lo, hi):
     """(whether z lies outside ``side``, the bound it crossed)."""
     if side == 1:
@@ -302,7 +303,7 @@ def _exits(side, z, lo, hi):
     return False, 0.0
 
 
-@jit
+@jit_inline
 def _may_turn(side, za, zda, zb, zdb, zdda, zddb, h, lo, hi):
     if (zda > 0.0) != (zdb > 0.0):
         return True
@@ -312,7 +313,7 @@ def _may_turn(side, za, zda, zb, zdb, zdda, zddb, h, lo, hi):
     return _boundary_gap(side, za, zb, lo, hi) < reach
 
 
-@jit
+@jit_inline
 def _side_of(z, zd, zdd, lo, hi):
     """Side entered from z (by position; on a bound by z', if grazing by z'')."""
     if z > hi:
@@ -329,7 +330,7 @@ def _side_of(z, zd, zdd, lo, hi):
     return -1 if direction < 0.0 else 0
 
 
-@jit
+@jit_inline
 def _pattern(side):
     code = 0
     p = 1
@@ -394,7 +395,7 @@ def _grow(arr, size):
 
 
 @jit
-def integrate_general(y0, t0, n_periods, tail, omega, minv_c, minv_k, dirs, minv_d, gaps, four, seg_e, seg_k, out_j,
+def integrate_general(y0, t0, n_periods, tail, omega, minv_c, minv_k, dirs, minv_d, gaps, four_all, seg_e, seg_k, out_j,
                       rtol, atol, max_steps, h0, t_eval):
     """Integrate the general model from state ``y0`` at forcing time ``t0`` (arrays: .general_contract).
 
@@ -442,17 +443,21 @@ def integrate_general(y0, t0, n_periods, tail, omega, minv_c, minv_k, dirs, minv
     f_new = np.empty(ny)
     y_try = np.empty(ny)
     f_try = np.empty(ny)
-    fv = np.empty(four.shape[0])
+    fv = np.zeros(four_all.shape[0])
     kt = np.empty((n, n))
     side = np.zeros(m, dtype=np.int64)
     has_err = np.zeros(m, dtype=np.bool_)
     d_norm2 = np.zeros(m)
+    any_err = False
     for j in range(m):
-        for c in range(four.shape[1]):
-            if four[n + m + j, c] != 0.0:
+        for c in range(four_all.shape[1]):
+            if four_all[n + m + j, c] != 0.0:
                 has_err[j] = True
+                any_err = True
         for c in range(n):
             d_norm2[j] += dirs[j, c] * dirs[j, c]
+    # Without transmission errors their rows are not evaluated (fv keeps its zeros there) nor read.
+    four = four_all if any_err else four_all[: n + m].copy()
     theta_ext = np.empty((m, _SCAN))
     z_ext = np.empty((m, _SCAN))
     n_ext = np.zeros(m, dtype=np.int64)
