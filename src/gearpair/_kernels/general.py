@@ -39,7 +39,7 @@ import math
 
 import numpy as np
 
-from ._jit import jit, jit_inline, refresh_stale_cache
+from ._jit import jit, jit_inline, jit_leaf, refresh_stale_cache
 from .contract import (CHATTERING, CROSSINGS, DENSE, MAX_STEPS, N_COUNTERS, NOT_FINITE, REJECTED, RHS_EVALS,
                        STEP_TOO_SMALL, STEPS, SUCCESS)
 from .dop853 import dense_component
@@ -141,18 +141,19 @@ def _rhs(e, fv, y, side, sg, minv_c, minv_k, dirs, minv_d, gaps, seg_k, kt, out)
                 out[nn + (n + a) * nn + col] = acc
 
 
-@jit
+@jit_inline
 def _rhs_at(t, e, y, side, sg, omega, minv_c, minv_k, dirs, minv_d, gaps, four, seg_k, fv, kt, out):
     _fill_four(math.cos(omega * t), math.sin(omega * t), four, fv)
     _rhs(e, fv, y, side, sg, minv_c, minv_k, dirs, minv_d, gaps, seg_k, kt, out)
 
 
-@jit
+@jit_leaf
 def _step(t, e, y, f_old, h, side, sg, omega, minv_c, minv_k, dirs, minv_d, gaps, four, seg_k, fv, kt, K, ytmp,
           y_new, f_new, rtol, atol):
     """One DOP853 step from (t, y) in pattern ``side``; fills K[0..12], y_new, f_new; returns the error norm."""
     ny = y.shape[0]
-    K[0, :] = f_old
+    for i in range(ny):  # loops, not slices: this function runs without numba's reference counting
+        K[0, i] = f_old[i]
     c0 = math.cos(omega * t)
     s0 = math.sin(omega * t)
     omega_h = omega * h
@@ -173,8 +174,9 @@ def _step(t, e, y, f_old, h, side, sg, omega, minv_c, minv_k, dirs, minv_d, gaps
                 tt = t + C[s] * h
                 _fill_four(math.cos(omega * tt), math.sin(omega * tt), four, fv)
         _rhs(e + C[s] * h, fv, ytmp, side, sg, minv_c, minv_k, dirs, minv_d, gaps, seg_k, kt, K[s])
-    y_new[:] = ytmp
-    f_new[:] = K[N_STAGES]
+    for i in range(ny):
+        y_new[i] = ytmp[i]
+        f_new[i] = K[N_STAGES, i]
     err5 = 0.0
     err3 = 0.0
     for i in range(ny):
@@ -191,7 +193,7 @@ def _step(t, e, y, f_old, h, side, sg, omega, minv_c, minv_k, dirs, minv_d, gaps
     return abs(h) * err5 / math.sqrt((err5 + 0.01 * err3) * ny)
 
 
-@jit
+@jit_leaf
 def _dense(t, e, y, y_new, f_old, f_new, h, side, sg, omega, minv_c, minv_k, dirs, minv_d, gaps, four, seg_k, fv, kt,
            K, ytmp, F):
     """Coefficients F of the order-7 continuous extension of the last step (3 extra evaluations)."""
@@ -216,7 +218,7 @@ def _dense(t, e, y, y_new, f_old, f_new, h, side, sg, omega, minv_c, minv_k, dir
             F[3 + mm, i] = h * acc
 
 
-@jit
+@jit_leaf
 def _z_dense(F, y, theta, j, deriv, t, h, omega, dirs, four, has_err):
     """z_j (deriv 0) or z_j' (deriv 1) at fraction theta of the step, on the continuous extension."""
     n = dirs.shape[1]
@@ -231,7 +233,7 @@ def _z_dense(F, y, theta, j, deriv, t, h, omega, dirs, four, has_err):
     return acc
 
 
-@jit
+@jit_leaf
 def _z_root(F, y, j, deriv, target, lo, hi, f_lo, f_hi, t, h, omega, dirs, four, has_err):
     """Root of z_j (or z_j') minus target in [lo, hi] (bracketing; Illinois regula falsi), as in .dop853."""
     side = 0
