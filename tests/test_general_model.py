@@ -233,18 +233,22 @@ def _rect_fourier(low, high, frac, phase, order):
 
 def test_rectangular_wave_is_the_limit_of_its_fourier_series():
     # The orbit (in contact throughout) of the rectangular wave, against those of its Fourier
-    # series truncated at growing order: the state on the section converges (the response
-    # integrates the stiffness, so the truncation's ringing averages out, error ~ 1/order).
+    # series truncated at growing order N: convergence, not ringing. The truncation error of
+    # the jumps, integrated by the motion, leaves the section state O(1/N) away (measured: the
+    # error halves with each doubling of N, 0.0062 at N = 10), the multipliers O(1/N³) (÷ 8).
     base = system_preset("rectangular_wave")
     exact = find_system_orbit(base)
     law = base.clearances[0].stiffness
-    errors = []
-    for order in (5, 20, 80):
+    state_err, mult_err = [], []
+    for order in (10, 20, 40, 80):
         cl = Clearance((1.0,), (-1.0, 1.0), _rect_fourier(law.low, law.high, law.high_fraction, law.phase, order))
         o = find_system_orbit(base.replace(clearances=(cl,)))
-        errors.append(float(np.max(np.abs(o.state - exact.state))))
-    assert errors[0] > errors[1] > errors[2]
-    assert errors[2] < 0.1 * errors[0]
+        state_err.append(float(np.max(np.abs(o.state - exact.state))))
+        mult_err.append(float(np.max(np.abs(o.multipliers - exact.multipliers))))
+    state_rate = np.array(state_err[:-1]) / state_err[1:]
+    mult_rate = np.array(mult_err[:-1]) / mult_err[1:]
+    assert np.all((1.8 < state_rate) & (state_rate < 2.2)), state_rate
+    assert np.all((6.0 < mult_rate) & (mult_rate < 10.0)), mult_rate
 
 
 @pytest.mark.parametrize("kwargs, message", [

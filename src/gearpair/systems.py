@@ -462,7 +462,8 @@ def kernel_arrays(system: PiecewiseLinearSystem, t0: float):
     T = system.period
     s_start = (float(t0) / T) % 1.0
     rel = sorted({((s - s_start) % 1.0) for s in system.breakpoints()} | {0.0})
-    rel = [r for r in rel if r < 1.0 - 1e-15] + [1.0]
+    # Breakpoints within 1e-15 of a period's ends merge with them (no segments of length ~0).
+    rel = [r for r in rel if r == 0.0 or 1e-15 < r < 1.0 - 1e-15] + [1.0]
     seg_e = np.array(rel) * T
     seg_e[0] = 0.0
     seg_e[-1] = T
