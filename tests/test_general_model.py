@@ -330,3 +330,28 @@ def test_results_report_the_contact_pattern_of_every_clearance():
     # the output quantity is the first clearance's d·q − e at the samples, within its extremes
     np.testing.assert_allclose(tr.z, z_all[:, 0].tolist() + [tr.z[-1]], rtol=0, atol=1e-15)
     assert np.min(tr.z_min) <= np.min(tr.z) and np.max(tr.z) <= np.max(tr.z_max)
+
+
+@pytest.mark.parametrize("depth", [1e-6, 1e-8])
+def test_a_contact_much_shorter_than_a_step_is_found(depth):
+    # A linear oscillator on its closed-form orbit q = Re X e^{iΩt} with a one-sided clearance
+    # whose bound sits ``depth`` below the orbit's maximum |X|, with zero contact stiffness (so the
+    # motion stays the closed form): each period the contact lasts 2 sqrt(2 depth / (Ω²|X|)),
+    # 3e-3 and 3e-4 of time, under a tenth of a mean step, and must be found at the closed-form
+    # roots. Near the maximum z' = sqrt(2 depth Ω²|X|) ~ 1e-3..1e-4, so a z good to 1e-13 puts
+    # the root within 1e-9 of time: 1e-7 is generous.
+    omega, c = 0.8, 0.1
+    X = 1.0 / (1.0 - omega**2 + 1j * omega * c)
+    hi = abs(X) - depth
+    s = PiecewiseLinearSystem(mass=[[1.0]], damping=[[c]], stiffness=[[1.0]], omega=omega,
+                              forcing=[Fourier(0.0, (1.0,))],
+                              clearances=[Clearance((1.0,), (-math.inf, hi), Fourier(0.0))])
+    y0 = np.array([X.real, (1j * omega * X).real])
+    out = integrate_system(s, y0, 0.0, 5, rtol=1e-12, atol=1e-12)
+    half = math.acos(hi / abs(X)) / omega
+    peaks = (-np.angle(X) / omega) % s.period + s.period * np.arange(5)
+    expected = np.sort(np.concatenate([peaks - half, peaks + half]))
+    expected = expected[(expected > 0) & (expected < 5 * s.period)]
+    assert 2 * half < 0.1 * out.elapsed / out.stats[0]  # the premise: each contact is under a tenth of a mean step
+    np.testing.assert_allclose(out.crossing_t, expected, rtol=0, atol=1e-7)
+    assert out.crossing_side.tolist() == [1, 0] * (len(expected) // 2)
