@@ -384,7 +384,8 @@ _CLEARANCE_KEYS = {"direction", "gap", "stiffness", "error"}
 
 
 def system_from_toml(source) -> PiecewiseLinearSystem:
-    """A system from the ``[system]`` table of a TOML file (a path), a TOML string or a parsed dict.
+    """A system from the ``[system]`` table of a TOML file (a ``Path``, or a str ending in ``.toml``),
+    a TOML document as a string, or a parsed dict.
 
     The table as issue 21 writes it: ``mass``, ``damping``, ``stiffness`` (optional), ``omega``,
     ``forcing`` (one table per degree of freedom), ``start`` (optional), ``output`` (optional)

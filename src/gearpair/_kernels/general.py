@@ -22,14 +22,15 @@ kernel (:mod:`.integrator`), generalised:
 
 For one degree of freedom with a Fourier stiffness (eq. 2 written as a system) every
 floating-point operation of the step, the step-size control, the scans and the switching is
-that of :mod:`.integrator` (the stage angles of the variational path aside), so the two agree
-to rounding.
+that of :mod:`.integrator` (except, with the variational equations, the stage angles of a step
+longer than 1/Ω), so the two agree to the bit (tests/test_general_model.py).
 
 Variational equations (state of length 2n + 4n²): dΦ/dt = J Φ with the Jacobian J of the
 current pattern. No saltation matrix is needed at a switching: the vector field is
 continuous across each switching surface z_j = bound (g_j(z) = z − bound vanishes there from
 either side), and for a field continuous in the state the saltation matrix
-I + (f⁺ − f⁻) ∇z / (∇z · f⁻) is the identity. A stiffness JUMP at a breakpoint while the
+I + (f⁺ − f⁻) ∇zᵀ / (∇z · f⁻ + ∂z/∂t) is the identity (a transmission error makes the
+surface move in time, ∂z/∂t = −e', which changes the denominator only). A stiffness JUMP at a breakpoint while the
 clearance is in contact makes the field discontinuous in time, not in state: the breakpoint
 is a fixed time, not a state-dependent surface, so the flow map's derivative still composes
 by plain products (Φ is continuous there); the integrator only restarts at it.
