@@ -355,3 +355,23 @@ def test_a_contact_much_shorter_than_a_step_is_found(depth):
     assert 2 * half < 0.1 * out.elapsed / out.stats[0]  # the premise: each contact is under a tenth of a mean step
     np.testing.assert_allclose(out.crossing_t, expected, rtol=0, atol=1e-7)
     assert out.crossing_side.tolist() == [1, 0] * (len(expected) // 2)
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ("mass = [[1.0]]", "mass = [[-1.0]]", "mass must be symmetric positive definite, got eigenvalue -1"),
+    ("direction = [1.0]", "direction = [1.0, 0.0]", "clearance[0] direction must have length n = 1"),
+    ("gap = [-1.0, 1.0]", "gap = [1.0, -1.0]", "gap must have lo < hi"),
+    ("stiffness = {mean = 1.0, cos = [0.06]}", "stiffness = {low = 0.8, high = 1.1, high_fraction = 0.0}",
+     "high_fraction must be in (0, 1), got 0.0"),
+    ("stiffness = {mean = 1.0, cos = [0.06]}", "stiffness = {samples = [1.0, inf]}", "samples[1] must be finite, got inf"),
+    ("gap = [-1.0, 1.0]", "gap = [-inf, 1.0]", None),  # one-sided: accepted
+])
+def test_the_issues_bad_inputs_in_a_system_file_are_one_line_errors(old, new, message):
+    text = FIG5_FILE.read_text()
+    assert old in text
+    if message is None:
+        assert system_from_toml(text.replace(old, new)).clearances[0].gap == (-math.inf, 1.0)
+        return
+    with pytest.raises(ValueError) as info:
+        system_from_toml(text.replace(old, new))
+    assert message in str(info.value) and "\n" not in str(info.value)
