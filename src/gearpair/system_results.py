@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .encoding import Status
+from .results import NEUTRAL_TOL, is_stable
 
 __all__ = ["ContactPattern", "SystemTrajectory", "SystemOrbit", "LIOUVILLE_RTOL"]
 
@@ -105,11 +106,21 @@ class SystemOrbit:
 
     @property
     def stable(self) -> bool:
-        return bool(self.converged and np.max(np.abs(self.multipliers)) < 1.0)
+        """Converged, and every multiplier inside the unit circle: the one rule of eq. 2's orbits
+        (:func:`gearpair.results.is_stable`). A neutral multiplier 1 of a free mode (the rigid
+        rotation of ``shaft_inertias``) counts as not stable here; generalising eq. 2's neutral
+        type IV rule to the free modes of a general system is left to a later phase."""
+        return bool(self.converged and is_stable(self.multipliers))
+
+    def _stability(self) -> str:
+        top = float(np.max(np.abs(self.multipliers)))
+        if self.stable:
+            return "stable"
+        return "neutral (a multiplier on the unit circle)" if abs(top - 1.0) < NEUTRAL_TOL else "unstable"
 
     def __repr__(self) -> str:
         if not self.converged:
             return f"SystemOrbit(not converged: {self.message})"
         return (f"SystemOrbit(period={self.period}, z in [{self.z_min:.6g}, {self.z_max:.6g}], "
-                f"|mu|max={np.max(np.abs(self.multipliers)):.4g}, {'stable' if self.stable else 'unstable'}, "
+                f"|mu|max={np.max(np.abs(self.multipliers)):.4g}, {self._stability()}, "
                 f"Liouville rel. error {self.liouville_error:.1e})")
