@@ -1,0 +1,126 @@
+"""Frozen results of the general piecewise-linear model (:mod:`gearpair.systems`), with a state dimension.
+
+Kept apart from :mod:`gearpair.results` (the eq. 2 results, whose fields are u and u'): these
+carry states of any size 2n, the output quantity z = d·q − e of the chosen clearance and each
+clearance's contact pattern. Data only, short reprs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .encoding import Status
+from .results import NEUTRAL_TOL, is_stable
+
+__all__ = ["ContactPattern", "SystemTrajectory", "SystemOrbit", "LIOUVILLE_RTOL"]
+
+# det Φ against exp(−tr(M⁻¹C) nT), relative: the variational equations at 1e-12 keep it to
+# ~1e-11 on the presets; 1e-8 flags a monodromy gone wrong (a missed switch), not rounding.
+LIOUVILLE_RTOL = 1e-8
+
+
+@dataclass(frozen=True, repr=False)
+class ContactPattern:
+    """Time each clearance spent below its gap (lower bound in contact), inside it, above it.
+
+    ``fractions`` (m, 3): columns lower contact, free, upper contact, each row summing to 1 over
+    the span counted; ``sides_visited`` the sides (-1, 0, 1) each clearance entered.
+    """
+
+    fractions: np.ndarray
+    sides_visited: tuple
+
+    def __repr__(self) -> str:
+        rows = "; ".join(f"#{j}: lo {f[0]:.2f} free {f[1]:.2f} hi {f[2]:.2f}" for j, f in enumerate(self.fractions))
+        return f"ContactPattern({rows})"
+
+
+@dataclass(frozen=True, repr=False)
+class SystemTrajectory:
+    """A run of the general model: samples, stroboscopic points, output extremes, crossings.
+
+    ``t`` (M,) sample times and ``y`` (M, 2n) states (positions then velocities); ``z`` the
+    output quantity at the samples; ``strobe`` (P+1, 2n) the states at the period ends of the
+    window (the Poincaré points); ``z_min``, ``z_max`` per period; ``crossing_t`` (absolute
+    times), ``crossing_clearance``, ``crossing_side`` (side entered); ``contact`` over the window.
+    """
+
+    system: object
+    t: np.ndarray
+    y: np.ndarray
+    z: np.ndarray
+    strobe: np.ndarray
+    z_min: np.ndarray
+    z_max: np.ndarray
+    crossing_t: np.ndarray
+    crossing_clearance: np.ndarray
+    crossing_side: np.ndarray
+    contact: ContactPattern
+    status: Status
+    stats: dict
+
+    @property
+    def y_end(self) -> np.ndarray:
+        return self.strobe[-1]
+
+    def __repr__(self) -> str:
+        return (f"SystemTrajectory(n={self.system.n}, periods={len(self.strobe) - 1}, samples={len(self.t)}, "
+                f"crossings={len(self.crossing_t)}, z in [{np.min(self.z_min):.4g}, {np.max(self.z_max):.4g}], "
+                f"status={self.status.value})")
+
+
+@dataclass(frozen=True, repr=False)
+class SystemOrbit:
+    """An n-periodic orbit of the general model by shooting, with its 2n Floquet multipliers.
+
+    ``liouville`` is exp(−tr(M⁻¹C) nT), which the product of the multipliers (``det``, the
+    determinant of the monodromy) must equal; ``liouville_error`` their relative difference.
+    """
+
+    system: object
+    state: np.ndarray
+    period: int
+    phase: float
+    multipliers: np.ndarray
+    monodromy: np.ndarray
+    det: float
+    liouville: float
+    z_min: float
+    z_max: float
+    contact: ContactPattern
+    converged: bool
+    iterations: int
+    residual: float
+    message: str
+
+    @property
+    def liouville_error(self) -> float:
+        return abs(self.det - self.liouville) / abs(self.liouville)
+
+    @property
+    def liouville_ok(self) -> bool:
+        """Whether det Φ equals exp(−tr(M⁻¹C) nT) to :data:`LIOUVILLE_RTOL`."""
+        return bool(self.liouville_error <= LIOUVILLE_RTOL)
+
+    @property
+    def stable(self) -> bool:
+        """Converged, and every multiplier inside the unit circle: the one rule of eq. 2's orbits
+        (:func:`gearpair.results.is_stable`). A neutral multiplier 1 of a free mode (the rigid
+        rotation of ``shaft_inertias``) counts as not stable here; generalising eq. 2's neutral
+        type IV rule to the free modes of a general system is left to a later phase."""
+        return bool(self.converged and is_stable(self.multipliers))
+
+    def _stability(self) -> str:
+        top = float(np.max(np.abs(self.multipliers)))
+        if self.stable:
+            return "stable"
+        return "neutral (a multiplier on the unit circle)" if abs(top - 1.0) < NEUTRAL_TOL else "unstable"
+
+    def __repr__(self) -> str:
+        if not self.converged:
+            return f"SystemOrbit(not converged: {self.message})"
+        return (f"SystemOrbit(period={self.period}, z in [{self.z_min:.6g}, {self.z_max:.6g}], "
+                f"|mu|max={np.max(np.abs(self.multipliers)):.4g}, {self._stability()}, "
+                f"Liouville rel. error {self.liouville_error:.1e})")
