@@ -49,9 +49,32 @@ def phase(name: str, value) -> float:
     return real(name, value, "in [0, 2π)", lambda x: 0.0 <= x < TWO_PI)
 
 
+# Upper bounds of the numerical settings. The state is in units of the half backlash b and the
+# contact boundaries are at u = ±1, so an error of a percent of b per step already moves the
+# impacts visibly (measured: atol = 1e300 "succeeds" with u_max = 35.1 where 2.47 is right);
+# a tolerance above a percent is never a setting, only a mistake.
+MAX_RTOL = 1e-2
+MAX_ATOL = 1e-2
+# The classification calls a window n-periodic when its points repeat to tol · max(1, max |P|)
+# (_kernels/classify.py). The points of a period-doubled motion separate continuously from
+# zero at the doubling, and a window still settling drifts by a few percent of b: above 1e-2
+# both are called periodic (tol = 1e300 declares period 1 on any window).
+MAX_PERIOD_TOL = 1e-2
+
+
 def rtol(name: str, value) -> float:
-    """A relative tolerance of the integrator: double precision bounds it below, 1 above."""
-    return real(name, value, "finite and in [1e-14, 1)", lambda x: 1e-14 <= x < 1.0)
+    """A relative tolerance of the integrator: double precision bounds it below, MAX_RTOL above."""
+    return real(name, value, f"finite and in [1e-14, {MAX_RTOL:g}]", lambda x: 1e-14 <= x <= MAX_RTOL)
+
+
+def atol(name: str, value) -> float:
+    """An absolute tolerance of the integrator (units of the half backlash): in (0, MAX_ATOL]."""
+    return real(name, value, f"finite and in (0, {MAX_ATOL:g}]", lambda x: 0.0 < x <= MAX_ATOL)
+
+
+def period_tol(name: str, value) -> float:
+    """The relative tolerance of the periodicity rule: in (0, MAX_PERIOD_TOL]."""
+    return real(name, value, f"finite and in (0, {MAX_PERIOD_TOL:g}]", lambda x: 0.0 < x <= MAX_PERIOD_TOL)
 
 
 def count(name: str, value, minimum: int, maximum: int | None = None) -> int:

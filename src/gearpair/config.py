@@ -186,13 +186,17 @@ def _read(path: str) -> dict:
         raise ConfigError(f"{path}: malformed TOML: not UTF-8 ({exc.reason} at byte {exc.start})") from None
 
 
-def load_config(path: str | os.PathLike) -> tuple[GearPair, dict]:
+def load_config(path: str | os.PathLike, *, speed_rpm: float | None = None) -> tuple[GearPair, dict]:
     """Read a model and simulation options from a TOML file (schema in the module docstring).
 
     Parameters
     ----------
     path : str or os.PathLike
         The TOML file.
+    speed_rpm : float, optional
+        A pinion speed given elsewhere (the command line's ``--speed-rpm``, or the start of its
+        ``--speed-range``): it satisfies a ``[gears]`` table without a speed and replaces the
+        file's, so the command line and the file are one vocabulary.
 
     Returns
     -------
@@ -242,8 +246,8 @@ def load_config(path: str | os.PathLike) -> tuple[GearPair, dict]:
         )
     (form,) = model_tables
     missing = [key for key in _REQUIRED[form] if key not in document[form]]
-    if form == "gears" and not {"speed_rpm", "speed_range_rpm"} & set(document[form]):
-        missing.append("speed_rpm (or speed_range_rpm)")
+    if form == "gears" and speed_rpm is None and not {"speed_rpm", "speed_range_rpm"} & set(document[form]):
+        missing.append("speed_rpm (or speed_range_rpm, or the command line's --speed-rpm or --speed-range)")
     if missing:
         raise ConfigError(f"{path}: [{form}] is missing required key(s): {', '.join(missing)}")
 
@@ -264,6 +268,8 @@ def load_config(path: str | os.PathLike) -> tuple[GearPair, dict]:
             raise ConfigError(f"{path}: [gears] {exc}") from exc
         options["speed_range_rpm"] = speeds
         kwargs.setdefault("speed_rpm", speeds[0])
+    if form == "gears" and speed_rpm is not None:
+        kwargs["speed_rpm"] = speed_rpm  # checked by the gear data's rules, as the file's would be
     try:
         model = _BUILDERS[form](**kwargs)
     except (ValueError, TypeError) as exc:
@@ -278,6 +284,11 @@ def load_config(path: str | os.PathLike) -> tuple[GearPair, dict]:
     except (ValueError, TypeError) as exc:
         raise ConfigError(f"{path}: [simulate] {' '.join(str(exc).split())}") from exc
     return model, options
+
+
+def command_tables(path) -> list[str]:
+    """The command tables (``[simulate]``, ``[basins]``, ...) a config file holds, in its order."""
+    return [name for name in _read(os.fspath(path)) if name in COMMAND_TABLES]
 
 
 def command_section(path, command: str) -> dict:

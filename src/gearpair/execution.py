@@ -23,7 +23,7 @@ import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
 
-__all__ = ["Progress", "progress_enabled", "in_notebook", "SerialExecutor", "ThreadExecutor", "DaskExecutor", "ClusterLost", "executor",
+__all__ = ["LongRunWarning", "announce_work", "Progress", "progress_enabled", "in_notebook", "SerialExecutor", "ThreadExecutor", "DaskExecutor", "ClusterLost", "executor",
            "default_workers", "CONNECT_TIMEOUT"]
 
 # An unreachable scheduler is reported after this many seconds.
@@ -32,6 +32,48 @@ CONNECT_TIMEOUT = 3.0
 _POLL = 1.0
 _WAIT = 0.01
 LOST_AFTER = 30.0
+
+
+# --------------------------------------------------------------------------- work estimates
+
+
+class LongRunWarning(UserWarning):
+    """A computation estimated at more than :data:`LONG_RUN` seconds, said before it starts."""
+
+
+# Forcing periods one core integrates per second (transient included), the lower end of what was
+# measured on the paper's cases (fig5, fig10, fig7a) on the development machine with
+# `python -m gearpair simulate --transient 2000000 --periods 2 --samples-per-period 0`:
+# about 2.4e5/s with the propagator, 1.0e4/s with DOP853 (the first run's compilation excluded).
+# An estimate from it is for telling an hour from a week, not for timing.
+PERIODS_PER_SECOND = {"propagator": 1.5e5, "dop853": 7e3}
+# Work estimated past this is said on stderr (a LongRunWarning) before it starts.
+LONG_RUN = 3600.0
+
+
+def _duration(seconds: float) -> str:
+    for unit, size in (("years", 365.25 * 86400), ("days", 86400), ("hours", 3600)):
+        if seconds >= size:
+            return f"{seconds / size:.3g} {unit}"
+    return f"{seconds / 60:.3g} minutes"
+
+
+def announce_work(what: str, periods: float, integrator: str, workers: int = 1) -> float:
+    """Estimate ``periods`` forcing periods of work on ``workers`` cores; past :data:`LONG_RUN`,
+    say the estimate and when it would end (a :class:`LongRunWarning`) before anything starts.
+
+    Returns the estimate in seconds.
+    """
+    import datetime
+    import warnings
+
+    seconds = float(periods) / (PERIODS_PER_SECOND.get(integrator, PERIODS_PER_SECOND["dop853"]) * max(1, workers))
+    if seconds > LONG_RUN:
+        end = datetime.datetime.now() + datetime.timedelta(seconds=min(seconds, 1e4 * 365.25 * 86400))
+        warnings.warn(f"{what}: {float(periods):.3g} forcing periods ({integrator}) are estimated at about "
+                      f"{_duration(seconds)}, ending around {end:%Y-%m-%d %H:%M} (Ctrl-C stops it cleanly; ask for "
+                      f"fewer periods or points to shorten it)", LongRunWarning, stacklevel=3)
+    return seconds
 
 
 def default_workers() -> int:

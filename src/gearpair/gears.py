@@ -119,6 +119,11 @@ class SpurGearPair:
         raise KeyError(symbol)
 
 
+# The modules of real spur gears: 0.05 mm (watch gears) to 100 mm (mill drives); outside, a
+# number was given in the wrong unit (module_mm = 1e-12 is a module in km).
+MODULE_MM = (0.05, 100.0)
+
+
 def _inv(a: float) -> float:
     return math.tan(a) - a
 
@@ -168,7 +173,7 @@ def spur_gear_pair(*, module_mm, teeth, pressure_angle_deg, face_width_mm, torqu
     Parameters
     ----------
     module_mm : float
-        Module m in mm, > 0.
+        Module m in mm, in [0.05, 100] (MODULE_MM).
     teeth : (int, int)
         z1 (the pinion, which drives) and z2.
     pressure_angle_deg : float
@@ -180,10 +185,10 @@ def spur_gear_pair(*, module_mm, teeth, pressure_angle_deg, face_width_mm, torqu
     speed_rpm : float
         Pinion speed in rpm, > 0; the mesh frequency is z1 rpm / 60 Hz.
     damping_ratio : float
-        Mesh damping ratio ζ = c / (2 √(m k0)), >= 0.
+        Mesh damping ratio ζ = c / (2 √(m k0)), in [0, 1] (measured meshes: 0.03-0.17).
     backlash_um, backlash_circumferential_um, backlash_radial_um : float
         Exactly one: total backlash along the line of action, on the working pitch circle, or
-        as centre-distance play, in µm, > 0.
+        as centre-distance play, in µm, > 0 and below the module.
     profile_shift : (float, float), optional
         x1, x2 (default 0, 0).
     addendum_factor, dedendum_factor : float, optional
@@ -206,14 +211,16 @@ def spur_gear_pair(*, module_mm, teeth, pressure_angle_deg, face_width_mm, torqu
         that undercuts, interferes, has pointed tips or a contact ratio below 1, bores that
         leave no rim, stiffness harmonics without a mean stiffness.
     """
-    m = _validate.positive("module_mm", module_mm) * 1e-3
+    m = _validate.real("module_mm", module_mm, f"in [{MODULE_MM[0]:g}, {MODULE_MM[1]:g}] mm (finite)",
+                       lambda v: MODULE_MM[0] <= v <= MODULE_MM[1]) * 1e-3
     z1, z2 = _teeth(teeth)
     alpha_deg = _validate.real("pressure_angle_deg", pressure_angle_deg, "in (0, 45) degrees",
                                lambda a: 0.0 < a < 45.0)
     width = _validate.positive("face_width_mm", face_width_mm) * 1e-3
     torque = _validate.positive("torque_Nm", torque_Nm)
     rpm = _validate.positive("speed_rpm", speed_rpm)
-    zeta = _validate.nonnegative("damping_ratio", damping_ratio)
+    zeta = _validate.real("damping_ratio", damping_ratio, "in [0, 1] (a mesh is not overdamped)",
+                          lambda v: 0.0 <= v <= 1.0)
     x1, x2 = _pair("profile_shift", profile_shift, _validate.real)
     ha = _validate.positive("addendum_factor", addendum_factor)
     hf = _validate.real("dedendum_factor", dedendum_factor, f"finite and >= addendum_factor = {ha!r}",
@@ -226,6 +233,10 @@ def spur_gear_pair(*, module_mm, teeth, pressure_angle_deg, face_width_mm, torqu
                          f"backlash_radial_um must be given, got {', '.join(given) or 'none'}")
     ((backlash_key, backlash_value),) = given.items()
     backlash_value = _validate.positive(backlash_key, backlash_value) * 1e-6
+    if backlash_value > m:
+        # A play of a whole module would leave the teeth no flank to meet on.
+        raise ValueError(f"{backlash_key} must be below the module ({1e3 * m:g} mm = {1e6 * m:g} µm), "
+                         f"got {1e6 * backlash_value:g} µm")
 
     q: list[Quantity] = []
 

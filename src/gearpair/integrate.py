@@ -158,6 +158,9 @@ def simulate(model: GearPair, u0: float = 0.0, v0: float = 0.0, *, window: Windo
         t_eval = _checked_times(t_eval, t_phase, t_end) - t_phase
         _validate.memory("the sampled window", t_eval.size * _BYTES_PER_SAMPLE + window.periods * _BYTES_PER_PERIOD)
 
+    from .execution import announce_work
+
+    announce_work("simulate", total, window.integrator)
     run = _Run(model, window, check)
     h = 0.0
     with stoppable():

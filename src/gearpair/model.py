@@ -41,6 +41,39 @@ __all__ = ["GearPair", "PhysicalScales", "StiffnessWarning", "g"]
 # harmonics); the grid minimum is then polished by Newton steps.
 _STIFFNESS_SAMPLES = 2048
 
+# The largest mesh frequency Ω (in units of the natural frequency ω0) a model may have. The
+# paper's figures lie in 0.1..3 and a spur pair at its material limit (MAX_LINE_SPEED) reaches
+# about 10; at Ω = 1000 the stiffness varies a thousand times per natural period, and a window of
+# the default 464 forcing periods spans less than half a natural period, so what is classified
+# is the starting state, not a motion (Ω = 1e300 was reported as a "period-1 type IV" motion).
+MAX_OMEGA = 1e3
+# The pinion's speed along its base circle, ω1 R1 in m/s, that no gear runs past: turbine gears
+# of case-hardened steel reach about 150-200 m/s at the pitch line (which is faster than the
+# base circle by 1/cos α), so above 200 m/s a speed is a typing error, not a design.
+MAX_LINE_SPEED = 200.0
+
+
+def _omega(value, scales=None) -> float:
+    """Ω: finite, > 0, within the material limit of a model that knows its pinion, and at most
+    MAX_OMEGA (the one rule for the constructor and replace). The speed is said first: for a
+    model from gear data it is what the user gave."""
+    omega = _real("omega", value, "finite and > 0", _positive)
+    _check_line_speed(scales, omega)
+    return _real("omega", omega, f"finite, > 0 and <= {MAX_OMEGA:g} (in units of the natural frequency)",
+                 lambda x: x <= MAX_OMEGA)
+
+
+def _check_line_speed(scales, omega: float) -> None:
+    """Refuse a speed past MAX_LINE_SPEED for a model that knows its pinion (teeth and R1)."""
+    if scales is None or scales.teeth is None or not scales.inputs or "R1" not in scales.inputs:
+        return
+    omega1 = omega * scales.omega0 / scales.teeth  # rad/s of the pinion
+    v = omega1 * scales.inputs["R1"]
+    if v > MAX_LINE_SPEED:
+        rpm = omega1 * 60.0 / (2.0 * math.pi)
+        raise ValueError(f"the pinion speed must keep its base-circle velocity ω1 R1 <= {MAX_LINE_SPEED:g} m/s "
+                         f"(past any gear's material limit), got {v:.4g} m/s at {rpm:.6g} rpm")
+
 
 class StiffnessWarning(UserWarning):
     """The mesh stiffness w(t) becomes negative somewhere in the period."""
@@ -126,7 +159,9 @@ class PhysicalScales:
             raise ValueError("a speed in rpm needs the number of teeth z1 of gear 1 (give z1 to GearPair.physical "
                              "or [physical], or build the model from gear data, [gears])")
         rpm = _real("speed_rpm", rpm, "finite and > 0", _positive)
-        return rpm * self.teeth * 2.0 * math.pi / 60.0 / self.omega0
+        omega = rpm * self.teeth * 2.0 * math.pi / 60.0 / self.omega0
+        _check_line_speed(self, omega)  # a sweep's ends are refused before any work
+        return omega
 
     def to_seconds(self, t_hat):
         """Convert normalized time ``t_hat = omega0 t`` to seconds."""
@@ -244,7 +279,10 @@ class GearPair:
     zeta : float
         Damping ratio, finite and ``>= 0``.
     omega : float
-        Mesh (forcing) frequency Omega in units of ``omega0``, finite and ``> 0``.
+        Mesh (forcing) frequency Omega in units of ``omega0``, finite, ``> 0`` and at most
+        ``MAX_OMEGA`` = 1000 (beyond it a window covers less than a natural period); for a model
+        that knows its pinion, also at most the speed ``MAX_LINE_SPEED`` (200 m/s along the base
+        circle).
     f0 : float, optional
         Mean forcing.
     stiffness_cos, stiffness_sin : sequence of float, optional
@@ -286,9 +324,11 @@ class GearPair:
     paper: dict | None = field(default=None, compare=False)
 
     def __post_init__(self):
+        if self.scales is not None and not isinstance(self.scales, PhysicalScales):
+            raise TypeError(f"scales must be a PhysicalScales or None, got {self.scales!r}")
         values = {
             "zeta": _real("zeta", self.zeta, "finite and >= 0", _nonnegative),
-            "omega": _real("omega", self.omega, "finite and > 0", _positive),
+            "omega": _omega(self.omega, self.scales),
             "f0": _real("f0", self.f0),
             "stiffness_cos": _reals("stiffness_cos", self.stiffness_cos),
             "stiffness_sin": _reals("stiffness_sin", self.stiffness_sin),
@@ -297,9 +337,10 @@ class GearPair:
         }
         for name, value in values.items():
             object.__setattr__(self, name, value)
-        if self.scales is not None and not isinstance(self.scales, PhysicalScales):
-            raise TypeError(f"scales must be a PhysicalScales or None, got {self.scales!r}")
         if self.paper is not None:
+            if not isinstance(self.paper, dict):
+                raise TypeError(f"paper must be a dict of the eq. 4 parameters (set by GearPair.paper) or None, "
+                                f"got {self.paper!r}")
             object.__setattr__(self, "paper", dict(self.paper))
 
         if self.stiffness_cos or self.stiffness_sin:
@@ -518,7 +559,7 @@ class GearPair:
         if set(changes) == {"omega"}:
             # The common case (sweeps, continuation in Ω): the other fields were validated when
             # this model was made and none of their rules involves Ω, so only Ω is checked.
-            omega = _real("omega", changes["omega"], "finite and > 0", _positive)
+            omega = _omega(changes["omega"], self.scales)
             copy = object.__new__(type(self))
             copy.__dict__.update(self.__dict__)
             object.__setattr__(copy, "omega", omega)
@@ -557,7 +598,8 @@ def _paper(
     omega : float
         Forcing frequency Omega, ``> 0``.
     mu, zeta : float, keyword-only
-        Exactly one must be given: damping ``zeta = eps mu`` directly or through ``mu >= 0``.
+        Exactly one must be given: damping ``zeta = eps mu`` directly or through ``mu >= 0``
+        (at ``eps = 0`` only ``mu = 0``: any other ``mu`` would be dropped silently).
     theta : float, optional
         Forcing phase in rad; every harmonic of ``f_n`` carries the same ``theta`` (Fig. 12(b)).
     eps_n : sequence of float, optional
@@ -588,6 +630,10 @@ def _paper(
         )
     if mu is not None:
         mu = _real("mu", mu, "finite and >= 0", _nonnegative)
+        if eps == 0.0 and mu != 0.0:
+            # zeta = eps mu would be 0 whatever mu is: the damping asked for would be dropped.
+            raise ValueError(f"mu has no effect at eps = 0 (zeta = eps*mu = 0): give the damping as zeta, "
+                             f"got mu={mu!r}")
         zeta = eps * mu
     else:
         zeta = _real("zeta", zeta, "finite and >= 0", _nonnegative)

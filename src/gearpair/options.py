@@ -42,13 +42,15 @@ class WindowOptions:
     phase : float
         Section phase φ in [0, 2π): Poincaré points at Ωt = φ + 2πk.
     rtol, atol : float
-        Local error tolerances of the DOP853 integrator (Hairer's norm): rtol in [1e-14, 1),
-        atol > 0. The propagator is accurate to rounding whatever they are (its tables are
+        Local error tolerances of the DOP853 integrator (Hairer's norm): rtol in [1e-14, 1e-2],
+        atol in (0, 1e-2] (u is in units of the half backlash: a larger error per step moves the
+        impacts themselves; the bounds and their reasons are in :mod:`gearpair._validate`). The propagator is accurate to rounding whatever they are (its tables are
         built to a few ulp, its crossings located to the last bit of the panel variable); it
         uses them only for a model out of its reach, which it leaves to DOP853.
     tol : float
         Relative tolerance for calling the Poincaré sequence periodic
-        (:mod:`gearpair._kernels.classify`), > 0.
+        (:mod:`gearpair._kernels.classify`), in (0, 1e-2]: above it the points of a motion just
+        past a period doubling, and a window still settling, would be called periodic.
     max_period : int
         Largest period n looked for, 1..64.
     integrator : str
@@ -77,8 +79,8 @@ class WindowOptions:
             "periods": _validate.count("periods", self.periods, 1, MAX_PERIODS),
             "phase": _validate.phase("phase", self.phase),
             "rtol": _validate.rtol("rtol", self.rtol),
-            "atol": _validate.positive("atol", self.atol),
-            "tol": _validate.positive("tol", self.tol),
+            "atol": _validate.atol("atol", self.atol),
+            "tol": _validate.period_tol("tol", self.tol),
             "max_period": _validate.count("max_period", self.max_period, 1, 64),
             "integrator": _validate.choice("integrator", self.integrator, INTEGRATORS),
         }
@@ -117,9 +119,14 @@ def window_options(window: WindowOptions | None = None, defaults: dict | None = 
     """The settings of a call: ``window`` (or ``WindowOptions(**defaults)``) with ``settings`` over it.
 
     A function with its own defaults (e.g. a longer transient for an orbit diagram) passes them
-    as ``defaults``; a user passes either a whole ``window`` or single settings as keywords.
+    as ``defaults``; a user passes either a whole ``window`` or single settings as keywords, and
+    both at once is a TypeError (which of ``window=WindowOptions(transient=7), transient=5``
+    was meant cannot be told).
     """
     if window is not None and not isinstance(window, WindowOptions):
         raise TypeError(f"window must be a WindowOptions, got {type(window).__name__}")
+    if window is not None and settings:
+        raise TypeError(f"give the window settings either as window= or as keywords, not both: got window= and "
+                        f"{', '.join(f'{k}={v!r}' for k, v in settings.items())}")
     base = window if window is not None else WindowOptions(**(defaults or {}))
     return base.replace(**settings) if settings else base

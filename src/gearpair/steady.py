@@ -44,7 +44,7 @@ def classify_poincare(P, u_min: float = 0.0, u_max: float = 0.0, *, tol: float =
     P = np.ascontiguousarray(P, dtype=np.float64)
     if P.ndim != 2 or P.shape[1] != 2:
         raise ValueError(f"P must have shape (K, 2), got {P.shape}")
-    tol = _validate.positive("tol", tol)
+    tol = _validate.period_tol("tol", tol)
     max_period = _validate.count("max_period", max_period, 1)
     n, code, dev, best, abs_tol = classify_window(P, float(u_min), float(u_max), tol, max_period)
     return period_or_none(n), type_from_code(code), float(dev), int(best), float(abs_tol)

@@ -63,6 +63,10 @@ def stoppable():
     old = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
     _pending = None
     _depth = 1
+    from ._kernels.hooks import COMPILE_HOOKS  # plain Python: numba is not imported by this
+
+    if _during_compile not in COMPILE_HOOKS:
+        COMPILE_HOOKS.append(_during_compile)
     for s in old:
         signal.signal(s, _ask)
     try:
@@ -72,6 +76,14 @@ def stoppable():
         for s, handler in old.items():
             signal.signal(s, handler)
         _pending = None
+
+
+def _during_compile() -> None:
+    """At a compile event: a stop asked for is taken there (the compilation is not cached
+    half-done; the next run compiles again)."""
+    if _pending is not None and _depth:
+        raise Interrupted(_pending, "stopped during the first compilation of the kernels (the next run compiles "
+                                    "again); nothing was written")
 
 
 def requested() -> int | None:

@@ -104,6 +104,13 @@ class _CompileNotice:
                   file=sys.stderr, flush=True)
 
 
+def _run_hooks():
+    from .hooks import COMPILE_HOOKS
+
+    for hook in COMPILE_HOOKS:
+        hook()
+
+
 def _install_notice():
     from numba.core import event
 
@@ -112,11 +119,23 @@ def _install_notice():
     class Listener(event.Listener):
         def on_start(self, ev):
             notice.on_start(ev)
+            _run_hooks()
 
         def on_end(self, ev):
             notice.on_end(ev)
+            _run_hooks()
+
+    class Passes(event.Listener):
+        # Each compiler pass of each function: a stop asked for during a compilation of minutes
+        # is taken within about a second (the longest pass, LLVM's optimization, is C).
+        def on_start(self, ev):
+            _run_hooks()
+
+        def on_end(self, ev):
+            _run_hooks()
 
     event.register("numba:compile", Listener())
+    event.register("numba:run_pass", Passes())
 
 
 _install_notice()

@@ -111,7 +111,11 @@ def main(argv=None) -> int:
             warnings.simplefilter("always")
             warnings.showwarning = shown.show
             try:
-                return args.run(args)
+                status = args.run(args)
+                from ..stopping import check
+
+                check("the command had finished")  # a Ctrl-C no loop took: never exit 0 after it
+                return status
             finally:
                 shown.summary()
                 set_command_line(None)

@@ -10,9 +10,10 @@ import sys
 from ..parameters import PARAMETERS
 import argparse
 
-from .options import (PAPER_FLAGS, CommandOutputs, Switch, UsageError, add_integrator_option, add_model_options,
-                      add_output_options, add_speed_range_option, add_waterfall_option, check_waterfall, model_from_args,
-                      progress_from_args, range_from_args, speed_sweep, start_from_args, window_from_args)
+from .options import (CommandOutputs, Switch, UsageError, add_integrator_option, add_model_options,
+                      add_output_options, add_speed_range_option, add_waterfall_option, check_range_units,
+                      check_waterfall, model_from_args, progress_from_args, range_from_args, speed_sweep,
+                      start_from_args, window_from_args)
 
 
 def _add_window_options(parser, periods: int, u0: bool = True, classify: bool = True) -> None:
@@ -67,7 +68,8 @@ def register(sub) -> None:
     p.add_argument("--first-transient", type=int, help="transient of the first value only (default --transient)")
     p.add_argument("--lyapunov", action=Switch, default=False,
                    help="also both Lyapunov exponents at each value (default --no-lyapunov)")
-    p.add_argument("--blocks", type=int, default=8, help="blocks for the Lyapunov convergence estimate (default 8)")
+    p.add_argument("--blocks", type=int, default=None,
+                   help="blocks for the Lyapunov convergence estimate (default 8; only with --lyapunov)")
     add_output_options(p, ".csv, .nc or .zarr (.zarr: written value by value, resumable)", resumable=True)
     add_waterfall_option(p)
     p.set_defaults(run=run_bifurcation)
@@ -123,10 +125,7 @@ def register(sub) -> None:
 
 
 def _model(args, swept=()):
-    for name in swept:
-        if name in PAPER_FLAGS and getattr(args, name, None) is not None:
-            raise UsageError(f"gearpair: --{name} cannot be combined with sweeping or mapping {name}")
-    model, _ = model_from_args(args)
+    model, _ = model_from_args(args, swept)
     return model
 
 
@@ -179,12 +178,16 @@ def run_bifurcation(args) -> int:
     if args.speed_range is not None and (args.range is not None or args.param != "omega"):
         raise UsageError("gearpair: use either --speed-range or --param/--range")
     model = _model(args, (args.param,))
+    if args.range is not None:
+        check_range_units(model, args.param, "--range", args.range)
     span = args.range if args.range is not None else speed_sweep(args, model)
     check_waterfall(args, model, args.param)
     window = window_from_args(args, {"periods": args.default_periods}).classifying()
-    values = sweep_values(*range_from_args(args, span, args.param), args.points, name="--points")
+    values = sweep_values(*range_from_args(args, span, args.param), args.points, name="--points", window=window)
+    if args.blocks is not None and not args.lyapunov:
+        raise UsageError(f"gearpair: --blocks is the Lyapunov estimate's: it needs --lyapunov, got --blocks {args.blocks}")
     if args.lyapunov:
-        check_blocks(args.blocks, window.periods)
+        check_blocks(8 if args.blocks is None else args.blocks, window.periods)
     outputs = _outputs(args, "DIAGRAM")
     diagram = bifurcation_diagram(
         model, args.param, values, **_start(args), window=window, first_transient=args.first_transient,

@@ -64,8 +64,10 @@ class Parser(argparse.ArgumentParser):
 def add_common_options(parser, progress: bool = False) -> None:
     """-q/--quiet and -v/--verbose on every command; --progress/--no-progress where it computes."""
     group = parser.add_argument_group("messages")
-    group.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors (and --json)")
-    group.add_argument("-v", "--verbose", action="store_true", help="say more: the settings used, timings")
+    # Saying less and saying more at once cannot both be done: argparse refuses the pair.
+    either = group.add_mutually_exclusive_group()
+    either.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors (and --json)")
+    either.add_argument("-v", "--verbose", action="store_true", help="say more: the settings used, timings")
     if progress:
         group.add_argument("--progress", action=Switch, default=None,
                            help="progress bar: --progress always, --no-progress never (default: on a terminal "
@@ -178,8 +180,13 @@ class CommandOutputs:
     def finish(self, write=None, plot=None, waterfall=None) -> list:
         """Write the data with ``write(temporary_path)`` (unless it is a store, already in place)
         and the figures with ``plot(temporary_path)`` and ``waterfall(temporary_path)``, then put
-        them in place."""
+        them in place. A stop asked for while the work ran (a Ctrl-C that came when no loop was
+        there to take it) is taken here, before anything is put in place: never a result and
+        exit 0 after a Ctrl-C."""
+        from ..stopping import check
+
         try:
+            check()
             if self.data is not None and not self.data.store and write is not None:
                 write(self.data.temporary())
             if self.plot is not None and plot is not None:
@@ -212,7 +219,7 @@ def preset_entry(args):
 
     if getattr(args, "config", None) is not None:
         return None
-    return PRESETS.get(args.preset or DEFAULT_PRESET)
+    return PRESETS.get(DEFAULT_PRESET if args.preset is None else args.preset)
 
 
 def start_from_args(args, options=None) -> tuple[float, float]:
@@ -241,12 +248,19 @@ def range_from_args(args, given, parameter: str = "omega"):
     raise UsageError(f"gearpair: give the range: --range START STOP{where}")
 
 
-def model_from_args(args):
+# A swept parameter is set by the sweep: a flag fixing it (or what it is made of) would be ignored.
+_SETS = {"zeta": ("zeta", "mu"), "mu": ("mu", "zeta")}
+
+
+def model_from_args(args, swept=()):
     """The model from --config or --preset, with the command line's parameters applied.
 
     A model from physical or gear data takes its speed as --speed-rpm (or --speed-range), never
-    as --omega: a normalized Ω would silently override the physical mesh frequency. A config's
-    ``speed_range_rpm`` is left in ``args.config_speed_range`` for the commands that sweep.
+    as --omega: a normalized Ω would silently override the physical mesh frequency; a speed on
+    the command line satisfies a [gears] table without one. A config's ``speed_range_rpm`` is
+    left in ``args.config_speed_range`` for the commands that sweep. ``swept`` names the
+    parameters the command sets itself: a flag giving one of them (``response --omega 0.5
+    --range 0.9 1.0``, ``--speed-rpm`` in a sweep of Ω) would change nothing and is refused.
     """
     from ..config import load_config
     from ..presets import DEFAULT_PRESET, preset
@@ -254,14 +268,29 @@ def model_from_args(args):
     given = {name: getattr(args, name) for name in PAPER_FLAGS if getattr(args, name) is not None}
     speed = getattr(args, "speed_rpm", None)
     speed_range = getattr(args, "speed_range", None)
+    for name in swept:
+        for flag in _SETS.get(name, (name,)):
+            if flag in given:
+                raise UsageError(f"gearpair: --{flag} cannot be combined with sweeping or mapping {name} (the sweep "
+                                 f"sets it), got --{flag} {given[flag]:g}")
+        if name == "omega" and speed is not None:
+            raise UsageError(f"gearpair: --speed-rpm cannot be combined with sweeping or mapping omega (the sweep sets "
+                             f"the speed), got --speed-rpm {speed:g}")
     if speed is not None and speed_range is not None:
         raise UsageError(f"gearpair: --speed-rpm cannot be combined with --speed-range (the sweep sets the speed), "
                          f"got --speed-rpm {speed:g}")
+    if speed is not None:
+        _checked_speed("--speed-rpm", speed)
+    for end in speed_range or ():
+        _checked_speed("--speed-range", end)
+    if args.preset is not None and not args.preset.strip():
+        raise UsageError(f"gearpair: --preset must name a parameter set (see `gearpair presets`), got {args.preset!r}")
     args.config_speed_range = None
     if args.config is not None:
         if args.preset is not None:
             raise UsageError("gearpair: --config and --preset cannot be combined")
-        model, options = load_config(args.config)
+        model, options = load_config(args.config, speed_rpm=speed if speed is not None else
+                                     (speed_range[0] if speed_range else None))
         args.config_speed_range = options.pop("speed_range_rpm", None)
         extra = sorted(set(given) - {"omega"})
         if extra:
@@ -273,11 +302,11 @@ def model_from_args(args):
             model = model.replace(omega=given["omega"])
     else:
         try:
-            model, options = preset(args.preset or DEFAULT_PRESET, **given), {}
+            model, options = preset(DEFAULT_PRESET if args.preset is None else args.preset, **given), {}
         except TypeError as exc:  # an override the preset's form does not take
             raise UsageError(f"gearpair: {exc}") from exc
     if speed is not None or speed_range is not None:
-        from ..system import with_speed
+        from ..system import speed_to_omega, with_speed
 
         flag = "--speed-rpm" if speed is not None else "--speed-range"
         if model.scales is None or model.scales.teeth is None:
@@ -285,11 +314,21 @@ def model_from_args(args):
                              f"pinion's teeth ([physical] z1); this model is normalized: give Ω (--omega), got "
                              f"{flag} {speed if speed is not None else speed_range[0]:g}")
         if speed is not None:
-            model = with_speed(model, _checked_speed("--speed-rpm", speed))
+            model = with_speed(model, speed)
         else:
             for end in speed_range:
-                _checked_speed("--speed-range", end)
+                speed_to_omega(model, end)  # past the material limit: refused before any work
     return model, options
+
+
+def check_range_units(model, parameter: str, flag: str, span) -> None:
+    """A range of Ω given to a model that has a speed in rpm is refused: its sweep is in rpm
+    (--speed-range), as its file's speed_range_rpm is; `--range 3000 20000` meant as rpm would
+    otherwise be taken as Ω."""
+    if parameter == "omega" and model.scales is not None and model.scales.teeth is not None:
+        raise UsageError(f"gearpair: a model from gear or physical data with the pinion's teeth is swept by speed: "
+                         f"give --speed-range START STOP in rpm ({flag} is in Ω, the mesh frequency over the natural "
+                         f"frequency), got {flag} {span[0]:g} {span[1]:g}")
 
 
 def _checked_speed(flag: str, rpm) -> float:
@@ -331,9 +370,18 @@ def apply_config(args, parser) -> None:
     [0.227, 0.219]``, ``points = 81``, ``lyapunov = true``), checked as the option is; an unknown
     key is refused naming the allowed ones. The command line wins over the file."""
     path = getattr(args, "config", None)
-    from ..config import COMMAND_TABLES, ConfigError, command_section
+    from ..config import COMMAND_TABLES, ConfigError, command_section, command_tables
 
-    if path is None or args.command not in COMMAND_TABLES:  # e.g. `gears`: [gears] is the model
+    if path is None:
+        return
+    # A table of another command would be read by nobody: refused, not ignored. (`gears` reads the
+    # model table only; [simulate] is also the API's table of load_config, read by simulate.)
+    foreign = [t for t in command_tables(path) if t != args.command]
+    if foreign:
+        raise ConfigError(f"{path}: [{foreign[0]}] holds settings of `gearpair {foreign[0]}`, which {args.command} "
+                          f"does not read: run {foreign[0]}, or remove the table"
+                          + (f" (this command reads [{args.command}])" if args.command in COMMAND_TABLES else ""))
+    if args.command not in COMMAND_TABLES:  # e.g. `gears`: [gears] is the model
         return
     table = command_section(path, args.command)
     keys = config_keys(parser)

@@ -8,8 +8,8 @@ import sys
 
 from ..options import DEFAULT_INTEGRATOR
 from .options import (CommandOutputs, UsageError, add_integrator_option, add_model_options, add_output_options,
-                      add_speed_range_option, add_waterfall_option, check_waterfall, model_from_args, preset_entry,
-                      progress_from_args, speed_sweep, start_from_args)
+                      add_speed_range_option, add_waterfall_option, check_range_units, check_waterfall,
+                      model_from_args, preset_entry, progress_from_args, speed_sweep, start_from_args)
 
 METHODS = ("exact", "analytic", "linear", "duffing", "pwl")
 
@@ -133,6 +133,7 @@ def _range(args, model):
     if args.omega_range is not None and (args.param_range is not None or args.param not in (None, "omega")):
         raise UsageError("gearpair: use either --omega-range or --param/--range")
     if args.omega_range is not None:
+        check_range_units(model, "omega", "--omega-range", args.omega_range)
         return "omega", args.omega_range
     if args.param_range is None:
         speeds = speed_sweep(args, model)
@@ -143,6 +144,7 @@ def _range(args, model):
             return "omega", entry.omega_range  # the figure's range
         raise UsageError("gearpair: give the range: --range START STOP (of --param NAME, default omega)"
                          " (or --speed-range START STOP in rpm for a model from gear data)")
+    check_range_units(model, args.param or "omega", "--range", args.param_range)
     return args.param or "omega", args.param_range
 
 
@@ -155,7 +157,7 @@ def run_response(args) -> int:
 
     if args.omega_range is None and args.param_range is None and args.speed_range is None and args.config is None:
         _range(args, None)  # no range at all: said before the model is read
-    model, _ = model_from_args(args)
+    model, _ = model_from_args(args, swept=(args.param or "omega",))
     parameter, (start, stop) = _range(args, model)
     check_parameter(model, parameter)
     check_waterfall(args, model, parameter)
@@ -184,6 +186,9 @@ def run_response(args) -> int:
                          f"got {', '.join(args.overlay)}")
     if "duffing" in args.overlay and args.alpha is None:
         raise UsageError("gearpair: --overlay duffing needs --alpha (the cubic coefficient of eq. 26)")
+    if args.alpha is not None and "duffing" not in [args.method, *args.overlay]:
+        raise UsageError(f"gearpair: --alpha is the Mathieu-Duffing model's (eq. 26): it needs --method duffing or "
+                         f"--overlay duffing, got --alpha {args.alpha:g} with --method {args.method}")
     outputs = CommandOutputs(args, files.RESPONSE_SUFFIXES)
     status = 0
     compute = _diagram_maker(args, model, parameter, start, stop, seeds)

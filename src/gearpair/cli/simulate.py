@@ -19,8 +19,9 @@ def register(sub) -> None:
     add_model_options(parser)
     add_integration_options(parser)
     add_output_options(parser)
-    parser.add_argument("--plot-periods", type=int, default=8,
-                        help="periods the --plot time history shows, the last ones (default 8; up to --periods)")
+    parser.add_argument("--plot-periods", type=int, default=None,
+                        help="periods the --plot time history shows, the last ones (default min(8, --periods); "
+                        "only with --plot)")
     parser.set_defaults(run=run)
 
 
@@ -41,7 +42,12 @@ def run(args) -> int:
     if max_steps is not None:
         _validate.count("--max-steps", max_steps, 1)
     window = window_from_args(args, options)
-    _validate.count("--plot-periods", args.plot_periods, 1, window.periods)
+    if args.plot_periods is not None:
+        if args.plot is None:
+            raise UsageError(f"gearpair: --plot-periods is the --plot figure's: it needs --plot FILE, got "
+                             f"--plot-periods {args.plot_periods}")
+        _validate.count("--plot-periods", args.plot_periods, 1, window.periods)
+    plot_periods = min(8, window.periods) if args.plot_periods is None else args.plot_periods
     if args.plot is not None and samples == 0:
         raise UsageError("gearpair: --plot needs --samples-per-period >= 1")
     outputs = CommandOutputs(args, files.TRAJECTORY_SUFFIXES)
@@ -58,7 +64,7 @@ def run(args) -> int:
     def plot(path):
         from ..plotting import plot_trajectory, save
 
-        save(plot_trajectory(trajectory, steady=steady, show_periods=args.plot_periods), path)
+        save(plot_trajectory(trajectory, steady=steady, show_periods=plot_periods), path)
 
     outputs.finish(write=lambda path: files.write_trajectory(trajectory, path), plot=plot)
     if args.json:

@@ -29,26 +29,45 @@ __all__ = ["bifurcation_diagram", "bifurcation_diagrams", "sweep_values"]
 _DEFAULTS = dict(periods=128)  # the transient is the one default of WindowOptions
 
 
-def sweep_values(start, stop, points, name: str = "points") -> np.ndarray:
+def sweep_values(start, stop, points, name: str = "points", window: WindowOptions | None = None) -> np.ndarray:
     """``points`` equally spaced values from ``start`` to ``stop`` (both included; start > stop sweeps down).
+
+    With ``window``, the memory the windows of so many values need is checked before the
+    values themselves are made (``--points 1000000000`` is refused at once, not after 8 GB).
 
     Raises
     ------
     ValueError
         If a bound is not a finite number or ``points`` is not an integer >= 1 (or is 1 with
-        start != stop).
+        start != stop, or more than 1 with start = stop: the same value repeated), or the
+        windows would not fit in memory.
     """
     start = _validate.real("range START", start)
     stop = _validate.real("range STOP", stop)
     points = _validate.count(name, points, 1)
     if points == 1 and start != stop:
         raise ValueError(f"{name} must be >= 2 when START != STOP, got 1 for the range {start:g} to {stop:g}")
+    if points > 1 and start == stop:
+        raise ValueError(f"{name} must be 1 when START = STOP (every value would be {start:g}), got {points}")
+    if window is not None:
+        check_values_memory(points, window)
     return np.linspace(start, stop, points)
+
+
+# What a value of a sweep keeps besides its windows: its model (a GearPair and its dicts) and its
+# row of the result; measured about 1.1 kB with tracemalloc on fig10's models, rounded up.
+_BYTES_PER_VALUE = 2048
+
+
+def check_values_memory(points: int, window: WindowOptions) -> None:
+    """Refuse, before anything is built, a sweep of ``points`` values that would not fit in memory."""
+    check_memory(points, window)
+    _validate.memory(f"{points} values of a sweep", points * _BYTES_PER_VALUE)
 
 
 def bifurcation_diagram(model, parameter: str = "omega", values=None, *, start=None, stop=None, points=None,
                         u0: float = 0.0, v0: float = 0.0, window: WindowOptions | None = None,
-                        first_transient: int | None = None, lyapunov: bool = False, blocks: int = 8,
+                        first_transient: int | None = None, lyapunov: bool = False, blocks: int | None = None,
                         progress: bool | None = None, store=None, resume: bool = False, on_value=None,
                         **settings) -> BifurcationDiagram:
     """Orbit diagram of ``parameter`` following the attractor.
@@ -73,8 +92,8 @@ def bifurcation_diagram(model, parameter: str = "omega", values=None, *, start=N
     lyapunov : bool
         Also compute both Lyapunov exponents along each sampled window (the window is then
         integrated with the variational equations, which take part in step-size control).
-    blocks : int
-        Blocks for the Lyapunov convergence estimate.
+    blocks : int, optional
+        Blocks for the Lyapunov convergence estimate (default 8); only with ``lyapunov``.
     progress : bool or None
         A progress bar (tqdm): True always, False never, None (default) in a notebook or on a terminal.
     store : path or Output, optional
@@ -99,8 +118,12 @@ def bifurcation_diagram(model, parameter: str = "omega", values=None, *, start=N
     if values is None:
         if start is None or stop is None or points is None:
             raise ValueError("give values, or start, stop and points")
-        values = sweep_values(start, stop, points)
+        values = sweep_values(start, stop, points, window=window)
     else:
+        spans = {k: v for k, v in (("start", start), ("stop", stop), ("points", points)) if v is not None}
+        if spans:
+            raise TypeError(f"give values or start, stop and points, not both: got values and "
+                            f"{', '.join(f'{k}={v!r}' for k, v in spans.items())}")
         values = np.asarray(values, dtype=float).ravel()
         if values.size == 0:
             raise ValueError("values must hold at least one value, got an empty sequence")
@@ -109,13 +132,19 @@ def bifurcation_diagram(model, parameter: str = "omega", values=None, *, start=N
     first_transient = window.transient if first_transient is None else _validate.count(
         "first_transient", first_transient, 0)
     lyapunov = _validate.flag("lyapunov", lyapunov)
-    blocks = check_blocks(blocks, window.periods) if lyapunov else blocks
+    if not lyapunov and blocks is not None:
+        raise ValueError(f"blocks is the Lyapunov convergence estimate's: it needs lyapunov=True, got blocks={blocks!r}")
+    blocks = check_blocks(8 if blocks is None else blocks, window.periods) if lyapunov else 8
     y0 = np.array([_validate.real("u0", u0), _validate.real("v0", v0)])
     y = y0
-    check_memory(values.size, window)
+    check_values_memory(values.size, window)
     models = [with_parameter(model, parameter, v) for v in values]  # every value checked before any work
     if resume and store is None:
         raise ValueError("resume needs a store")
+    from ..execution import announce_work
+
+    announce_work("the orbit diagram", first_transient + window.periods + (values.size - 1) *
+                  (window.transient + window.periods), window.integrator)
 
     N = values.size
     rows = _Rows(N, window.periods, lyapunov)

@@ -258,6 +258,12 @@ def run_grid(job: GridJob, executor=None, *, store=None, resume: bool = False, c
         return k * rows, min(n1, (k + 1) * rows)
 
     todo = [k for k in range(done.size) if not done[k]]
+    from ..execution import announce_work
+
+    w = job.settings.window
+    points = sum(n2 * (chunk_rows(k)[1] - chunk_rows(k)[0]) for k in todo)
+    announce_work(label or "the grid", points * (w.transient + w.periods), w.integrator,
+                  getattr(executor, "workers", 1) or 1)
     bar = Progress(n1 * n2, label, enabled=progress)
     bar.skip(sum(n2 * (chunk_rows(k)[1] - chunk_rows(k)[0]) for k in range(done.size) if done[k]))
 

@@ -26,7 +26,7 @@ __all__ = ["parameter_map", "IntervalSection", "interval_section"]
 
 
 def parameter_map(model, x, y, *, u0: float = 0.0, v0: float = 0.0, window: WindowOptions | None = None,
-                  lyapunov: bool = True, blocks: int = 8, keep: int = 4, executor=None, store=None,
+                  lyapunov: bool = True, blocks: int | None = None, keep: int = 4, executor=None, store=None,
                   resume: bool = False, chunk_size: int | None = None, progress: bool | None = None, on_chunk=None,
                   **settings) -> ParameterMap:
     """Period, motion type and λ1 over the grid ``x`` × ``y`` of two parameters.
@@ -63,7 +63,9 @@ def parameter_map(model, x, y, *, u0: float = 0.0, v0: float = 0.0, window: Wind
             raise ValueError(f"the values of {name} must be finite, got {v[~np.isfinite(v)][0]!r}")
     keep = min(_validate.count("keep", keep, 1), window.periods)
     check_memory(xv.size * yv.size, window, kept=keep)
-    blocks = check_blocks(blocks, window.periods) if lyapunov else 0
+    if not lyapunov and blocks is not None:
+        raise ValueError(f"blocks is the Lyapunov convergence estimate's: it needs lyapunov=True, got blocks={blocks!r}")
+    blocks = check_blocks(8 if blocks is None else blocks, window.periods) if lyapunov else 0
     y0 = np.array([_validate.real("u0", u0), _validate.real("v0", v0)])
     smaps = [StroboscopicMap(with_parameter(with_parameter(model, xn, a), yn, b), window) for a in xv for b in yv]
     H = max(s.harm.shape[1] for s in smaps)
