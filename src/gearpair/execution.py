@@ -311,6 +311,7 @@ class DaskExecutor(SerialExecutor):
         threads = sum(self.client.nthreads().values()) or 1
         self.workers = threads
         self.in_flight = in_flight or 2 * threads
+        self._quiet = _quiet_distributed()
 
     def map_chunks(self, fn, chunks):
         """Yield ``(index, result)`` as tasks finish; at most ``in_flight`` outstanding."""
@@ -373,8 +374,30 @@ class DaskExecutor(SerialExecutor):
         return self.client.gather(self.client.map(fn, list(items), pure=False))
 
     def close(self) -> None:
-        if self._own:
-            self.client.close()
+        try:
+            if self._own:
+                self.client.close()
+        finally:
+            for logger, level in getattr(self, "_quiet", {}).items():
+                logger.setLevel(level)
+
+
+def _quiet_distributed() -> dict:
+    """Silence distributed's own logging while gearpair drives it, returning the levels to restore.
+
+    A lost scheduler makes distributed's client log its reconnection attempts with their
+    tracebacks (36 lines) before the run can say, in one line, that the scheduler is lost
+    (:class:`ClusterLost`); what those lines tell is in that one.
+    """
+    import logging
+
+    names = ["distributed"] + [n for n in logging.root.manager.loggerDict if n.startswith("distributed.")]
+    levels = {}
+    for name in names:
+        logger = logging.getLogger(name)
+        levels[logger] = logger.level
+        logger.setLevel(logging.CRITICAL + 1)
+    return levels
 
 
 class ClusterLost(RuntimeError):
@@ -392,6 +415,18 @@ def _reachable(address: str, timeout: float) -> tuple[str, int]:
 
     parts = urlsplit(address if "://" in address else f"tcp://{address}")
     if parts.scheme == "inproc":  # a scheduler in this very process (tests, notebooks)
+        # Only a listener of this process answers there; a Client made for any other inproc
+        # address fails inside distributed with a traceback from its finaliser.
+        from distributed.comm.inproc import global_manager
+
+        try:
+            listener = global_manager.get_listener_for(address.split("://", 1)[1])
+        except Exception:  # noqa: BLE001 - a malformed address is refused below, whatever distributed raised
+            listener = None
+        if listener is None:
+            raise ValueError(f"--scheduler {address!r}: an inproc:// address names a Dask scheduler running in this "
+                             f"very process (its scheduler.address, e.g. inproc://10.0.0.1/1234/1), and none is "
+                             f"listening there; from the command line give tcp://host:8786")
         return parts.hostname or "", 0
     try:
         port = parts.port
