@@ -42,11 +42,11 @@ class LongRunWarning(UserWarning):
 
 
 # Forcing periods one core integrates per second (transient included), the lower end of what was
-# measured on the paper's cases (fig5, fig10, fig7a) on the development machine with
-# `python -m gearpair simulate --transient 2000000 --periods 2 --samples-per-period 0`:
-# about 2.4e5/s with the propagator, 1.0e4/s with DOP853 (the first run's compilation excluded).
-# An estimate from it is for telling an hour from a week, not for timing.
-PERIODS_PER_SECOND = {"propagator": 1.5e5, "dop853": 7e3}
+# measured with `gearpair simulate --preset P --transient 1000000 --periods 2 --samples-per-period 0`
+# on the development machine (2 cores, shared; start-up subtracted): the propagator 7.7e5/s on fig5,
+# 2.3e5/s on fig10, 2.5e5/s on fig7a; DOP853 5.0e4/s on fig5. An estimate from these tells an hour
+# from a week, it is not a timing.
+PERIODS_PER_SECOND = {"propagator": 2e5, "dop853": 4e4}
 # Work estimated past this is said on stderr (a LongRunWarning) before it starts.
 LONG_RUN = 3600.0
 
