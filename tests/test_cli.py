@@ -180,7 +180,7 @@ def test_orbit_that_does_not_converge_exits_1(capsys):
 
 def test_response_json_schema(capsys, tmp_path):
     csv_path = tmp_path / "r.csv"
-    code, out, err = run(capsys, "response", "--omega-range", "1.0", "1.4", "--sweep-points", "3",
+    code, out, err = run(capsys, "response", "--range", "1.0", "1.4", "--seeds", "3",
                          "--json", "--out", str(csv_path))
     assert code == 0, err
     doc = json.loads(out)
@@ -204,17 +204,17 @@ def test_response_budget_is_said_in_the_text_output_and_failed_seeds_exit_0(caps
     # Two points per half-branch: the budget is reached, which the text output says on stderr
     # (one line per budget) and in its summary line; a seed that does not converge is counted,
     # not an error: the diagram exits 0.
-    code, out, err = run(capsys, "response", "--omega-range", "1.0", "1.4", "--seeds", "3", "--max-points", "2")
+    code, out, err = run(capsys, "response", "--range", "1.0", "1.4", "--seeds", "3", "--max-points", "2")
     assert code == 0
     assert err.startswith("gearpair: incomplete:") and "--max-points" in err
     assert out.strip().splitlines()[-1].startswith("incomplete:") and "did not converge (dropped)" in out
-    code, out, err = run(capsys, "response", "--omega-range", "1.0", "1.4", "--seeds", "3", "--json")
+    code, out, err = run(capsys, "response", "--range", "1.0", "1.4", "--seeds", "3", "--json")
     assert code == 0 and err == ""
 
 
 def test_response_max_period_reaches_the_paper_s_method(capsys):
     # --max-period was ignored by the analytic and pwl methods; Fig. 7(b)'s n = 2 motions need it.
-    args = ("response", "--preset", "fig7b", "--omega-range", "0.8", "0.95", "--method", "pwl", "--json")
+    args = ("response", "--preset", "fig7b", "--range", "0.8", "0.95", "--method", "pwl", "--json")
     periods = {n: {b["period"] for b in json.loads(run(capsys, *args, "--max-period", str(n))[1])["branches"]}
                for n in (1, 2)}
     assert periods == {1: {1}, 2: {1, 2}}
@@ -223,18 +223,18 @@ def test_response_max_period_reaches_the_paper_s_method(capsys):
 @pytest.mark.parametrize(
     "argv, word",
     [
-        (["--omega-range", "0.6", "0.6"], "empty"),
-        (["--omega-range", "0.6", "abc"], "--omega-range"),
+        (["--range", "0.6", "0.6"], "empty"),
+        (["--range", "0.6", "abc"], "--range"),
         (["--param", "f0", "--range", "0.1"], "--range"),
         (["--param", "speed", "--range", "0.1", "0.2"], "speed"),
         (["--param", "f0"], "range"),  # (no range for Ω takes the preset figure's; f0 has none)
-        (["--omega-range", "0.6", "0.7", "--seeds", "1"], "--seeds"),
-        (["--omega-range", "0.6", "0.7", "--seeds", "2.5"], "--seeds"),
-        (["--omega-range", "0.6", "0.7", "--max-points", "1"], "--max-points"),
-        (["--omega-range", "0.6", "0.7", "--max-branches", "0"], "--max-branches"),
-        (["--omega-range", "0.6", "0.7", "--max-period", "0", "--method", "analytic"], "--max-period"),
-        (["--omega-range", "0.6", "0.7", "--max-period", "2", "--method", "duffing", "--alpha", "1"], "--max-period"),
-        (["--omega-range", "-0.6", "0.7", "--method", "pwl"], "omega_start"),
+        (["--range", "0.6", "0.7", "--seeds", "1"], "--seeds"),
+        (["--range", "0.6", "0.7", "--seeds", "2.5"], "--seeds"),
+        (["--range", "0.6", "0.7", "--max-points", "1"], "--max-points"),
+        (["--range", "0.6", "0.7", "--max-branches", "0"], "--max-branches"),
+        (["--range", "0.6", "0.7", "--max-period", "0", "--method", "analytic"], "--max-period"),
+        (["--range", "0.6", "0.7", "--max-period", "2", "--method", "duffing", "--alpha", "1"], "--max-period"),
+        (["--range", "-0.6", "0.7", "--method", "pwl"], "omega_start"),
     ],
 )
 def test_response_bad_ranges(capsys, tmp_path, argv, word):
@@ -264,7 +264,7 @@ def test_a_response_diagram_that_finds_nothing_says_so_and_exits_1(capsys, monke
 
     monkeypatch.setattr(response, "response_diagram", nothing)
     out_file = tmp_path / "r.csv"
-    code, out, err = run(capsys, "response", "--omega-range", "0.3", "0.4", "--out", str(out_file))
+    code, out, err = run(capsys, "response", "--range", "0.3", "0.4", "--out", str(out_file))
     assert code == 1 and out == ""
     assert err.startswith("gearpair: no periodic branch found for omega in [0.3, 0.4]") and err.count("\n") == 1
     assert not out_file.exists()

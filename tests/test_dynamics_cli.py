@@ -62,17 +62,17 @@ def test_lyapunov_json(capsys):
 
 def test_basins_and_map_commands(capsys, tmp_path):
     store = tmp_path / "b.zarr"
-    code, out, err = run(capsys, "basins", "--points", "4", "3", "--transient", "150", "--periods", "8",
+    code, out, err = run(capsys, "basins", "--u-points", "4", "--v-points", "3", "--transient", "150", "--periods", "8",
                          "--workers", "2", "--json", "--out", str(store), "--chunk-size", "6")
     assert code == 0, err
     doc = json.loads(out)
     assert sum(a["fraction"] for a in doc["attractors"]) == pytest.approx(1.0)
     assert xr.open_zarr(store, consolidated=False)["chunk_done"].values.tolist() == [1, 1]
     # Run again: refused without --resume; with it, nothing left to compute and the same answer.
-    code, _, err = run(capsys, "basins", "--points", "4", "3", "--transient", "150", "--periods", "8",
+    code, _, err = run(capsys, "basins", "--u-points", "4", "--v-points", "3", "--transient", "150", "--periods", "8",
                        "--out", str(store), "--chunk-size", "6")
     assert code == 2 and "exists: pass --overwrite to replace it, or --resume to continue it" in err
-    code, out2, err = run(capsys, "basins", "--points", "4", "3", "--transient", "150", "--periods", "8",
+    code, out2, err = run(capsys, "basins", "--u-points", "4", "--v-points", "3", "--transient", "150", "--periods", "8",
                           "--out", str(store), "--chunk-size", "6", "--resume", "--json")
     assert code == 0 and json.loads(out2)["attractors"] == doc["attractors"]
     code, out, err = run(capsys, "map", *FIG10, "--x-range", "0.2205", "0.2265", "--x-points", "2",
@@ -94,7 +94,7 @@ def test_figures_of_lyapunov_basins_and_sections(capsys, tmp_path):
                        "--plot", str(tmp_path / "l.png"), "--out", str(tmp_path / "l.csv"))
     assert code == 0, err
     assert len((tmp_path / "l.csv").read_text().splitlines()) == 17
-    code, _, err = run(capsys, "basins", "--points", "3", "2", "--transient", "20", "--periods", "4",
+    code, _, err = run(capsys, "basins", "--u-points", "3", "--v-points", "2", "--transient", "20", "--periods", "4",
                        "--workers", "1", "--plot", str(tmp_path / "b.png"))
     assert code == 0, err
     s = interval_section(preset("fig10", omega=0.2212), transient=10, periods=40, samples_per_period=4)
@@ -116,7 +116,7 @@ def test_figures_of_lyapunov_basins_and_sections(capsys, tmp_path):
      "--y-points must be an integer >= 1, got 0"),
     (["map", "--x-range", "0.2", "0.3", "--y-range", "0", "1", "--workers", "0"],
      "--workers must be an integer >= 1, got 0"),
-    (["basins", "--points", "3", "3", "--resume", "--out", "x.nc"], "--resume needs a .zarr store"),
+    (["basins", "--u-points", "3", "--v-points", "3", "--resume", "--out", "x.nc"], "--resume needs a .zarr store"),
     (["map", "--x-range", "0.2", "0.3", "--y-range", "0", "1", "--integrator", "rk4"],
      "--integrator: invalid choice: 'rk4' (choose from 'dop853', 'propagator')"),
 ])
@@ -136,7 +136,7 @@ def test_resume_needs_a_store(capsys):
 
 def test_unreachable_scheduler_exit_2_nothing_written(capsys, tmp_path):
     out_file = tmp_path / "never.zarr"
-    code, out, err = run(capsys, "basins", "--points", "3", "3", "--scheduler", "tcp://127.0.0.1:9",
+    code, out, err = run(capsys, "basins", "--u-points", "3", "--v-points", "3", "--scheduler", "tcp://127.0.0.1:9",
                          "--out", str(out_file))
     assert code == 2
     assert "no Dask scheduler answered at 'tcp://127.0.0.1:9'" in err and len(err.strip().splitlines()) == 1
@@ -158,7 +158,7 @@ def test_bifurcation_zarr_store_refuses_overwrite_and_resumes(capsys, tmp_path):
 
 def test_scheduler_address_runs_the_same_basins(capsys):
     distributed = pytest.importorskip("distributed")
-    argv = ["basins", "--points", "3", "3", "--transient", "100", "--periods", "8", "--chunk-size", "3", "--json"]
+    argv = ["basins", "--u-points", "3", "--v-points", "3", "--transient", "100", "--periods", "8", "--chunk-size", "3", "--json"]
     code, local, err = run(capsys, *argv, "--workers", "1")
     assert code == 0, err
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as c:

@@ -23,7 +23,11 @@ def motion_type(u_min: float, u_max: float) -> MotionType:
     impacts (contact on one side only, and free flight); III: two-sided impacts
     (u > 1 and u < -1 both reached); IV: never in contact (|u| <= 1).
     """
-    return type_from_code(motion_type_code(float(u_min), float(u_max)))
+    # NaN compares false with everything: the kernel would return a type for a missing value.
+    u_min, u_max = _validate.real("u_min", u_min), _validate.real("u_max", u_max)
+    if u_min > u_max:
+        raise ValueError(f"u_min must be <= u_max, got u_min = {u_min!r}, u_max = {u_max!r}")
+    return type_from_code(motion_type_code(u_min, u_max))
 
 
 def classify_poincare(P, u_min: float = 0.0, u_max: float = 0.0, *, tol: float = 1e-6, max_period: int = 32):
@@ -69,6 +73,9 @@ def steady_state(trajectory: Trajectory, *, max_period: int | None = None, tol: 
     tol : float, optional
         Relative tolerance on the Poincaré points; default the trajectory's window setting.
     """
+    if not isinstance(trajectory, Trajectory):
+        raise _validate.KindError(f"trajectory must be a Trajectory (from gearpair.simulate), got "
+                                  f"{type(trajectory).__name__}")
     if not trajectory.status.ok:
         raise ValueError(f"trajectory did not finish: {trajectory.message}")
     window = trajectory.window

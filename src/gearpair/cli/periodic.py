@@ -89,7 +89,9 @@ def run_orbit(args) -> int:
     if period is not None:
         _validate.count("--period", period, 1, 64)
     _validate.phase("--phase", args.phase)
-    _validate.positive("--tol", args.tol)
+    from ..periodic.shooting import newton_tol
+
+    newton_tol("--tol", args.tol)
     _validate.count("--max-iter", args.max_iter, 1)
     if args.u0 is None:
         from ..integrate import simulate

@@ -67,6 +67,17 @@ def advance(model: GearPair, y, duration: float, rtol: float = RTOL, atol: float
     return out.y_end[:STATE_DIM].copy()
 
 
+# The loosest Newton residual tolerance of shooting (relative to max(1, |y|)). The orbit-identity
+# rule (system.SAME_ORBIT_RTOL = 1e-6) counts on orbits converged well below it, and a looser
+# tolerance "converges" at the guess itself (tol = 1e300 at iteration 0).
+MAX_NEWTON_TOL = 1e-7
+
+
+def newton_tol(name: str, value) -> float:
+    """The Newton residual tolerance: in (0, MAX_NEWTON_TOL]."""
+    return _validate.real(name, value, f"finite and in (0, {MAX_NEWTON_TOL:g}]", lambda x: 0.0 < x <= MAX_NEWTON_TOL)
+
+
 def _check(model, u0, v0, period, phase, tol, max_iter, integrator):
     if not isinstance(model, GearPair):
         raise _validate.KindError(f"model must be a GearPair, got {type(model).__name__}")
@@ -75,7 +86,7 @@ def _check(model, u0, v0, period, phase, tol, max_iter, integrator):
     _validate.real("v0", v0)
     _validate.count("period", period, 1, 64)
     _validate.phase("phase", phase)
-    _validate.positive("tol", tol)
+    newton_tol("tol", tol)
     _validate.count("max_iter", max_iter, 1)
 
 
