@@ -295,3 +295,117 @@ def test_overwrite_replaces_a_file_only_once_the_new_one_is_complete(capsys, tmp
     code, _, err = run(capsys, "simulate", *FAST, "--out", str(target), "--overwrite")
     assert code == 0, err
     assert target.read_text().startswith("t,u,v") and sorted(p.name for p in tmp_path.iterdir()) == ["o.csv"]
+
+
+# --------------------------------------------------------------------------- issue 19
+
+
+@pytest.mark.parametrize("old, new", [
+    (["response", "--omega-range", "1.0", "1.4"], ["response", "--range", "1.0", "1.4"]),
+    (["response", "--range", "1.0", "1.4", "--sweep-points", "3"], ["response", "--range", "1.0", "1.4", "--seeds", "3"]),
+])
+def test_the_old_response_spellings_are_aliases_of_the_current_names(capsys, old, new):
+    # Kept for old scripts: each must mean exactly what its current name means.
+    small = ["--seeds", "2", "--max-branches", "1", "--json"] if "--sweep-points" not in old else ["--max-branches", "1",
+                                                                                                     "--json"]
+    a, b = run(capsys, *old, *small), run(capsys, *new, *small)
+    assert a[0] == b[0] == 0, (a[2], b[2])
+    assert json.loads(a[1])["branches"] == json.loads(b[1])["branches"]
+
+
+def test_basins_points_is_an_alias_of_u_points_and_v_points(capsys):
+    argv = ["basins", "--transient", "5", "--periods", "4", "--workers", "1", "--json"]
+    a = run(capsys, *argv, "--points", "3", "2")
+    b = run(capsys, *argv, "--u-points", "3", "--v-points", "2")
+    assert a[0] == b[0] == 0 and json.loads(a[1]) == json.loads(b[1])
+
+
+def test_a_config_s_poincare_phase_is_an_alias_of_phase(capsys, tmp_path):
+    docs = []
+    for key in ("poincare_phase", "phase"):
+        path = tmp_path / f"{key}.toml"
+        path.write_text(f"[model]\nzeta = 0.02\nomega = 0.6\nf0 = 0.3\n[simulate]\n{key} = 1.0\n")
+        code, out, err = run(capsys, "simulate", "--config", str(path), *FAST, "--json")
+        assert code == 0, err
+        docs.append(json.loads(out))
+    assert docs[0]["poincare"] == docs[1]["poincare"] and docs[0]["phase"] == docs[1]["phase"] == 1.0
+
+
+def test_the_default_plot_periods_follow_periods(capsys, tmp_path):
+    # The default is min(8, --periods): a valid --periods is never refused for a default.
+    code, out, err = run(capsys, "simulate", "--transient", "60", "--periods", "4")
+    assert code == 0, err
+    plot = tmp_path / "p.png"
+    code, out, err = run(capsys, "simulate", "--transient", "60", "--periods", "4", "--plot", str(plot))
+    assert code == 0 and plot.exists(), err
+
+
+def test_a_speed_on_the_command_line_satisfies_a_gears_table_without_one(capsys, tmp_path):
+    gears = ("module_mm = 3\nteeth = [25, 40]\npressure_angle_deg = 20\nface_width_mm = 20\nbacklash_um = 100\n"
+             "torque_Nm = 100\ndamping_ratio = 0.05\n")
+    (tmp_path / "none.toml").write_text("[gears]\n" + gears)
+    (tmp_path / "file.toml").write_text("[gears]\n" + gears + "speed_rpm = 1500\n")
+    # The same model whichever says the speed: the file, or the command line for a file without one.
+    a = run(capsys, "simulate", "--config", str(tmp_path / "none.toml"), "--speed-rpm", "1500", *FAST, "--json")
+    b = run(capsys, "simulate", "--config", str(tmp_path / "file.toml"), *FAST, "--json")
+    assert a[0] == b[0] == 0, (a[2], b[2])
+    assert json.loads(a[1])["model"] == json.loads(b[1])["model"]
+    assert json.loads(a[1])["poincare"] == json.loads(b[1])["poincare"]
+
+
+def test_a_ctrl_c_no_loop_took_is_taken_before_anything_is_written(capsys, tmp_path, monkeypatch):
+    # A Ctrl-C that arrives when no loop checks for it (here: right after the integration) must
+    # not end in a result and exit 0: the outputs are not put in place, the status is 130.
+    import os
+    import signal
+
+    import gearpair.integrate
+
+    original = gearpair.integrate.simulate
+
+    def interrupted(*args, **kwargs):
+        result = original(*args, **kwargs)
+        os.kill(os.getpid(), signal.SIGINT)  # within stoppable(): asks for a stop
+        return result
+
+    monkeypatch.setattr(gearpair.integrate, "simulate", interrupted)
+    out_file = tmp_path / "t.csv"
+    code, out, err = run(capsys, "simulate", *FAST, "--out", str(out_file))
+    assert code == 130 and out == ""
+    assert len(err.strip().splitlines()) == 1 and "interrupted" in err and "nothing was written" in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_work_estimated_past_an_hour_is_said_before_it_starts():
+    # As an error, the warning shows it comes before any integration: the call returns at once.
+    import warnings
+
+    from gearpair import preset, simulate
+    from gearpair.execution import PERIODS_PER_SECOND, LongRunWarning
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", LongRunWarning)
+        with pytest.raises(LongRunWarning, match=r"1e\+12 forcing periods \(propagator\) are estimated at about "
+                                                 r"[0-9.]+ days, ending around"):
+            simulate(preset("fig5"), transient=10**12, periods=2, samples_per_period=0)
+    # The estimate is the periods over the documented rate: 1e12 / 2e5 per second is 57.9 days.
+    assert 10**12 / PERIODS_PER_SECOND["propagator"] / 86400 == pytest.approx(57.87, abs=0.01)
+
+
+def test_ctrl_c_during_the_first_compilation_stops_in_one_line(tmp_path):
+    # An empty numba cache: the process really compiles (a minute or more); a SIGINT a few
+    # seconds in must stop it with exit 130 and one line, not an llvmlite traceback and exit 0.
+    import os
+    import signal
+    import time
+
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "numba-cache"))
+    proc = subprocess.Popen([sys.executable, "-m", "gearpair", "simulate", "--out", str(tmp_path / "t.csv")],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, cwd=tmp_path)
+    time.sleep(3.0)  # past the imports, inside the compilation
+    assert proc.poll() is None, proc.communicate()
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert len(err.strip().splitlines()) == 1 and "compilation" in err and "Traceback" not in err, err
+    assert not (tmp_path / "t.csv").exists()

@@ -108,9 +108,9 @@ def test_figures_of_lyapunov_basins_and_sections(capsys, tmp_path):
     (["bifurcation", "--range", "nan", "0.219"], "range START must be finite, got nan"),
     (["bifurcation", "--omega", "0.2", "--range", "0.227", "0.219"], "--omega cannot be combined"),
     (["bifurcation", "--param", "gamma", "--range", "0", "1"], "invalid choice: 'gamma'"),
-    (["basins", "--points", "0", "10"], "--points NU must be an integer >= 1, got 0"),
+    (["basins", "--points", "0", "10"], "--points NU must be an integer >= 1, got 0"),  # the old name, an alias
         (["bifurcation", "--range", "0.227", "0.219", "--phase", "7"], "phase must be in [0, 2π), got 7.0"),
-        (["bifurcation", "--range", "0.227", "0.219", "--rtol", "0"], "rtol must be finite and in [1e-14, 1), got 0.0"),
+        (["bifurcation", "--range", "0.227", "0.219", "--rtol", "0"], "rtol must be finite and in [1e-14, 0.01], got 0.0"),
         (["bifurcation", "--range", "0.227", "0.219", "--lyapunov", "--blocks", "1"], "blocks must be an integer in 2..128, got 1"),
     (["map", "--x-range", "0.2", "0.3", "--y-range", "0", "1", "--y-points", "0"],
      "--y-points must be an integer >= 1, got 0"),
