@@ -187,8 +187,8 @@ def test_max_steps_gives_a_status_not_a_number(integrator):
     [
         (dict(periods=-1), "periods must be an integer in 1..1000000000000, got -1"),
         (dict(transient=2.5), "transient must be an integer in 0..1000000000000, got 2.5"),
-        (dict(rtol=0.0), r"rtol must be finite and in \[1e-14, 1\), got 0.0"),
-        (dict(rtol=10.0), r"rtol must be finite and in \[1e-14, 1\), got 10.0"),
+        (dict(rtol=0.0), r"rtol must be finite and in \[1e-14, 0.01\], got 0.0"),
+        (dict(rtol=10.0), r"rtol must be finite and in \[1e-14, 0.01\], got 10.0"),
         (dict(phase=7.0), r"phase must be in \[0, 2π\), got 7.0"),
         (dict(u0=float("nan")), "u0 must be finite, got nan"),
     ],

@@ -140,7 +140,7 @@ def test_failure_is_reported_not_hidden():
 @pytest.mark.parametrize(
     "kwargs, match",
     [(dict(period=0), "period must be an integer in 1..64"), (dict(phase=-1.0), "phase must be in"),
-     (dict(tol=0.0), "tol must be finite and > 0")],
+     (dict(tol=0.0), r"tol must be finite and in \(0, 1e-07\]")],
 )
 def test_bad_shooting_arguments(kwargs, match):
     with pytest.raises(ValueError, match=match):

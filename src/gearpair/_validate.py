@@ -62,6 +62,27 @@ MAX_ATOL = 1e-2
 MAX_PERIOD_TOL = 1e-2
 
 
+# No number of a normalized model (ζ, f0, the harmonics, θ) and no state (u, u' in half
+# backlashes) is larger than this. The paper's are of order 1 and a gear pair's reach a few
+# hundred (a static deflection of a hundred half backlashes); a start 1e6 b away from contact
+# is metres for any gear, and at 1e300 the first step overflows (lyapunov --u0 1e300 "found"
+# λ1 = λ2 = -ζ for any model, simulate --f0 1e300 a deviation of inf).
+MAX_MAGNITUDE = 1e6
+
+
+def bounded(name: str, value, rule: str = "finite", ok=None) -> float:
+    """:func:`real` (``rule``, ``ok``), and of magnitude <= MAX_MAGNITUDE."""
+    value = real(name, value, rule, ok)
+    if abs(value) > MAX_MAGNITUDE:
+        raise ValueError(f"{name} must be of magnitude <= {MAX_MAGNITUDE:g}, got {value!r}")
+    return value
+
+
+def state(name: str, value) -> float:
+    """A coordinate of the state (u or u', in half backlashes): finite, |x| <= MAX_MAGNITUDE."""
+    return bounded(name, value)
+
+
 def rtol(name: str, value) -> float:
     """A relative tolerance of the integrator: double precision bounds it below, MAX_RTOL above."""
     return real(name, value, f"finite and in [1e-14, {MAX_RTOL:g}]", lambda x: 1e-14 <= x <= MAX_RTOL)

@@ -143,7 +143,7 @@ def simulate(model: GearPair, u0: float = 0.0, v0: float = 0.0, *, window: Windo
     if not isinstance(model, GearPair):
         raise _validate.KindError(f"model must be a GearPair, got {type(model).__name__}")
     window = window_options(window, **settings)
-    y = np.array([_validate.real("u0", u0), _validate.real("v0", v0)])
+    y = np.array([_validate.state("u0", u0), _validate.state("v0", v0)])
     samples_per_period = _validate.count("samples_per_period", samples_per_period, 0)
     total = window.transient + window.periods
     max_steps = _validate.count("max_steps", 100_000 + 5000 * total if max_steps is None else max_steps, 1)

@@ -33,6 +33,7 @@ import numpy as np
 
 from . import gears as _gears
 from ._validate import count as _count
+from ._validate import bounded as _bounded
 from ._validate import real as _real
 
 __all__ = ["GearPair", "PhysicalScales", "StiffnessWarning", "g"]
@@ -200,6 +201,11 @@ def _reals(name: str, values) -> tuple[float, ...]:
     return tuple(_real(f"{name}[{i}]", v) for i, v in enumerate(values))
 
 
+def _harmonics(name: str, values) -> tuple[float, ...]:
+    """:func:`_reals` for a harmonic of the normalized model, each of magnitude <= MAX_MAGNITUDE."""
+    return tuple(_bounded(f"{name}[{i}]", v) for i, v in enumerate(_reals(name, values)))
+
+
 def _nonnegative(v: float) -> bool:
     return v >= 0.0
 
@@ -327,13 +333,13 @@ class GearPair:
         if self.scales is not None and not isinstance(self.scales, PhysicalScales):
             raise TypeError(f"scales must be a PhysicalScales or None, got {self.scales!r}")
         values = {
-            "zeta": _real("zeta", self.zeta, "finite and >= 0", _nonnegative),
+            "zeta": _bounded("zeta", self.zeta, "finite and >= 0", _nonnegative),
             "omega": _omega(self.omega, self.scales),
-            "f0": _real("f0", self.f0),
-            "stiffness_cos": _reals("stiffness_cos", self.stiffness_cos),
-            "stiffness_sin": _reals("stiffness_sin", self.stiffness_sin),
-            "forcing_cos": _reals("forcing_cos", self.forcing_cos),
-            "forcing_sin": _reals("forcing_sin", self.forcing_sin),
+            "f0": _bounded("f0", self.f0),
+            "stiffness_cos": _harmonics("stiffness_cos", self.stiffness_cos),
+            "stiffness_sin": _harmonics("stiffness_sin", self.stiffness_sin),
+            "forcing_cos": _harmonics("forcing_cos", self.forcing_cos),
+            "forcing_sin": _harmonics("forcing_sin", self.forcing_sin),
         }
         for name, value in values.items():
             object.__setattr__(self, name, value)
@@ -623,7 +629,7 @@ def _paper(
     eps = _real("eps", eps, "finite and >= 0", _nonnegative)
     f0 = _real("f0", f0)
     f1 = _real("f1", f1)
-    theta = _real("theta", theta)
+    theta = _bounded("theta", theta)
     if (mu is None) == (zeta is None):
         raise ValueError(
             f"exactly one of mu and zeta must be given (zeta = eps*mu), got mu={mu!r}, zeta={zeta!r}"

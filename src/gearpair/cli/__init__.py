@@ -92,6 +92,8 @@ def main(argv=None) -> int:
         from ..encoding import set_command_line
 
         apply_config(args, command_parser(parser, args.command))
+        if args.quiet and getattr(args, "progress", None):
+            raise UsageError("gearpair: --quiet prints nothing but errors and --progress draws a bar: give one")
         if args.quiet:
             from .._kernels._jit import NOTICE
 

@@ -166,6 +166,10 @@ class CommandOutputs:
         resume = getattr(args, "resume", False)
         if resume and args.out is None:
             raise UsageError("gearpair: --resume needs --out STORE.zarr (the store to continue)")
+        if resume and args.overwrite:
+            raise UsageError(f"gearpair: --resume continues {args.out} and --overwrite replaces it: give one")
+        if args.overwrite and all(getattr(args, name, None) is None for name in ("out", "plot", "waterfall")):
+            raise UsageError("gearpair: --overwrite replaces an existing --out or --plot: it needs one of them")
         self.outputs = Outputs()
         self.data = self.outputs.add(args.out, data_suffixes, "--out", overwrite=args.overwrite, resume=resume)
         self.plot = self.outputs.add(args.plot, PLOT_SUFFIXES, "--plot", overwrite=args.overwrite)
@@ -234,7 +238,7 @@ def start_from_args(args, options=None) -> tuple[float, float]:
     u0 = given[0] if given[0] is not None else options.pop("u0", default[0])
     v0 = given[1] if given[1] is not None else options.pop("v0", default[1])
     options.pop("u0", None), options.pop("v0", None)
-    return _validate.real("--u0", u0), _validate.real("--v0", v0)
+    return _validate.state("--u0", u0), _validate.state("--v0", v0)
 
 
 def range_from_args(args, given, parameter: str = "omega"):
@@ -385,7 +389,7 @@ def apply_config(args, parser) -> None:
         return
     table = command_section(path, args.command)
     keys = config_keys(parser)
-    given = getattr(args, GIVEN, set())
+    given = args.__dict__.setdefault(GIVEN, set())
     for key, value in table.items():
         dest = CONFIG_ALIASES.get(key, key).replace("-", "_")
         action = keys.get(dest)
@@ -393,6 +397,7 @@ def apply_config(args, parser) -> None:
             raise ConfigError(f"{path}: unknown key '{key}' in [{args.command}]; allowed keys: {', '.join(keys)}")
         if dest not in given:
             setattr(args, dest, _config_value(path, args.command, key, action, value))
+            given.add(dest)  # a setting from the file is given as much as one from the command line
 
 
 def _config_value(path, table, key, action, value):

@@ -7,7 +7,7 @@ import json
 import sys
 
 from ..options import DEFAULT_INTEGRATOR
-from .options import (CommandOutputs, UsageError, add_integrator_option, add_model_options, add_output_options,
+from .options import (GIVEN, CommandOutputs, UsageError, add_integrator_option, add_model_options, add_output_options,
                       add_speed_range_option, add_waterfall_option, check_range_units, check_waterfall,
                       model_from_args, preset_entry, progress_from_args, speed_sweep, start_from_args)
 
@@ -85,6 +85,9 @@ def run_orbit(args) -> int:
     model, _ = model_from_args(args)
     if (args.u0 is None) != (args.v0 is None):
         raise UsageError("gearpair: give both --u0 and --v0, or neither")
+    if args.u0 is not None and "transient" in getattr(args, GIVEN, ()):
+        raise UsageError(f"gearpair: --transient is the seeding simulation's, which a guess (--u0 --v0) replaces: "
+                         f"give one or the other, got --transient {args.transient}")
     period = args.period
     if period is not None:
         _validate.count("--period", period, 1, 64)
@@ -186,11 +189,26 @@ def run_response(args) -> int:
     if len(set(args.overlay)) != len(args.overlay) or args.method in args.overlay:
         raise UsageError(f"gearpair: --overlay must name other methods than --method {args.method}, each once, "
                          f"got {', '.join(args.overlay)}")
+    given = getattr(args, GIVEN, set())
+    if args.method in ("linear", "duffing"):
+        for flag, dest in (("--max-points", "max_points"), ("--max-branches", "max_branches")):
+            if dest in given:
+                raise UsageError(f"gearpair: {flag} is a budget of the continued branches (exact, analytic, pwl); "
+                                 f"--method {args.method} solves a grid of frequencies, got {flag} {getattr(args, dest)}")
+    if "integrator" in given and args.method != "exact" and "exact" not in args.overlay:
+        raise UsageError(f"gearpair: --integrator is the exact method's; --method {args.method} does not integrate "
+                         f"with it, got --integrator {args.integrator}")
+    if "quantity" in given and args.plot is None:
+        raise UsageError(f"gearpair: --quantity is what the --plot figure shows: it needs --plot FILE, got --quantity "
+                         f"{args.quantity}")
     if "duffing" in args.overlay and args.alpha is None:
         raise UsageError("gearpair: --overlay duffing needs --alpha (the cubic coefficient of eq. 26)")
     if args.alpha is not None and "duffing" not in [args.method, *args.overlay]:
         raise UsageError(f"gearpair: --alpha is the Mathieu-Duffing model's (eq. 26): it needs --method duffing or "
                          f"--overlay duffing, got --alpha {args.alpha:g} with --method {args.method}")
+    if args.overlay and args.plot is None and not args.json:
+        raise UsageError("gearpair: --overlay is drawn on the --plot figure and given in --json: it needs --plot FILE "
+                         f"or --json, got --overlay {' '.join(args.overlay)}")
     outputs = CommandOutputs(args, files.RESPONSE_SUFFIXES)
     status = 0
     compute = _diagram_maker(args, model, parameter, start, stop, seeds)

@@ -135,7 +135,7 @@ def bifurcation_diagram(model, parameter: str = "omega", values=None, *, start=N
     if not lyapunov and blocks is not None:
         raise ValueError(f"blocks is the Lyapunov convergence estimate's: it needs lyapunov=True, got blocks={blocks!r}")
     blocks = check_blocks(8 if blocks is None else blocks, window.periods) if lyapunov else 8
-    y0 = np.array([_validate.real("u0", u0), _validate.real("v0", v0)])
+    y0 = np.array([_validate.state("u0", u0), _validate.state("v0", v0)])
     y = y0
     check_values_memory(values.size, window)
     models = [with_parameter(model, parameter, v) for v in values]  # every value checked before any work

@@ -79,8 +79,8 @@ def lyapunov_exponents(model, u0: float = 0.0, v0: float = 0.0, *, window: Windo
     window = window_options(window, dict(periods=2000), **settings).classifying()
     blocks = check_blocks(blocks, window.periods)
     check_memory(3, window)
-    u0 = _validate.real("u0", u0)
-    v0 = _validate.real("v0", v0)
+    u0 = _validate.state("u0", u0)
+    v0 = _validate.state("v0", v0)
     run = StroboscopicMap(model, window).window(u0, v0, variational=True)
     if run.status.ok:
         exponents, error, history = exponents_from_logs(run.logs, model.period, blocks)

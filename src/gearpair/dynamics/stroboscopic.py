@@ -91,7 +91,7 @@ class StroboscopicMap:
         opts = self.options
         transient = opts.transient if transient is None else _validate.count("transient", transient, 0)
         periods = opts.periods if periods is None else _validate.count("periods", periods, 1)
-        y0 = np.array([_validate.real("u0", u0), _validate.real("v0", v0)])
+        y0 = np.array([_validate.state("u0", u0), _validate.state("v0", v0)])
         points = np.full((periods, 2), np.nan)
         logs = np.full((periods if variational else 0, 2), np.nan)
         status, y_end, u_min, u_max, steps = window_kernel(

@@ -46,7 +46,7 @@ def transient_lifetime(model, u0: float, v0: float, *, max_periods: int = 30000,
     block = _validate.count("block", block, run + 1)
     tol = _validate.positive("tol", tol)
     smap = StroboscopicMap(model, phase=phase, rtol=rtol, atol=atol)
-    y = np.array([_validate.real("u0", u0), _validate.real("v0", v0)])
+    y = np.array([_validate.state("u0", u0), _validate.state("v0", v0)])
     previous = y.copy()
     count = 0
     total = 0

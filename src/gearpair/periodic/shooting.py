@@ -82,8 +82,8 @@ def _check(model, u0, v0, period, phase, tol, max_iter, integrator):
     if not isinstance(model, GearPair):
         raise _validate.KindError(f"model must be a GearPair, got {type(model).__name__}")
     _validate.choice("integrator", integrator, INTEGRATORS)
-    _validate.real("u0", u0)
-    _validate.real("v0", v0)
+    _validate.state("u0", u0)
+    _validate.state("v0", v0)
     _validate.count("period", period, 1, 64)
     _validate.phase("phase", phase)
     newton_tol("tol", tol)
