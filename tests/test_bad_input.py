@@ -667,6 +667,15 @@ def _api_cases():
          "ω1 R1 <= 200 m/s"),
         ("physical z1 past the limit", lambda: GearPair.physical(J1=1e-3, J2=3e-3, R1=0.035, R2=0.056, k0=3e8, c=800,
                                                                  b=5e-5, omega_mesh=1e7, z1=25), "ω1 R1 <= 200 m/s"),
+        ("from_gears inertia and bore", lambda: GearPair.from_gears(**(spur | {"inertia_kgm2": [1e-3, 3e-3],
+                                                                               "bore_mm": [10, 10]})),
+         "inertia_kgm2 is given, so bore_mm and density_kg_m3 .* would change nothing"),
+        ("from_gears inertia and density", lambda: GearPair.from_gears(**(spur | {"inertia_kgm2": [1e-3, 3e-3],
+                                                                                  "density_kg_m3": 2700})),
+         "got density_kg_m3"),
+        ("from_gears stiffness and harmonics", lambda: GearPair.from_gears(**(spur | {"mesh_stiffness_N_per_m": 3e8,
+                                                                                      "stiffness_harmonics": 7})),
+         "stiffness_harmonics is the number of terms of ISO 6336-1's stiffness estimate"),
         ("Dask inproc nothing", lambda: DaskExecutor("inproc://"), "an inproc:// address names a Dask scheduler"),
     ]
 

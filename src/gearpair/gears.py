@@ -165,8 +165,8 @@ def _refuse(quantity: str, rule: str, value) -> ValueError:
 def spur_gear_pair(*, module_mm, teeth, pressure_angle_deg, face_width_mm, torque_Nm, speed_rpm, damping_ratio,
                    backlash_um=None, backlash_circumferential_um=None, backlash_radial_um=None,
                    profile_shift=(0.0, 0.0), addendum_factor=1.0, dedendum_factor=1.25, inertia_kgm2=None,
-                   bore_mm=(0.0, 0.0), density_kg_m3=STEEL_DENSITY, mesh_stiffness_N_per_m=None,
-                   stiffness_cos_N_per_m=None, stiffness_sin_N_per_m=None, stiffness_harmonics=5,
+                   bore_mm=None, density_kg_m3=None, mesh_stiffness_N_per_m=None,
+                   stiffness_cos_N_per_m=None, stiffness_sin_N_per_m=None, stiffness_harmonics=None,
                    transmission_error_cos_um=(), transmission_error_sin_um=()) -> SpurGearPair:
     """Check a spur gear pair and reduce it to the data of eq. 1 (conventions in the module docstring).
 
@@ -194,13 +194,15 @@ def spur_gear_pair(*, module_mm, teeth, pressure_angle_deg, face_width_mm, torqu
     addendum_factor, dedendum_factor : float, optional
         h_a* and h_f* of the basic rack (default 1 and 1.25), h_f* >= h_a*.
     inertia_kgm2 : (float, float), optional
-        J1, J2; default: discs of the reference diameters (``bore_mm``, ``density_kg_m3``).
+        J1, J2; default: discs of the reference diameters (``bore_mm``, default no bore, and
+        ``density_kg_m3``, default steel's), which are then refused as changing nothing.
     mesh_stiffness_N_per_m : float, optional
         Mean mesh stiffness k0; default: ISO 6336-1's c_γα times the face width.
     stiffness_cos_N_per_m, stiffness_sin_N_per_m : sequence of float, optional
         Its harmonics (with ``mesh_stiffness_N_per_m``; default none, a constant stiffness).
     stiffness_harmonics : int, optional
-        Terms of the single/double-contact wave of the ISO estimate (default 5).
+        Terms of the single/double-contact wave of the ISO estimate (default 5); refused with
+        ``mesh_stiffness_N_per_m``, which replaces the estimate.
     transmission_error_cos_um, transmission_error_sin_um : sequence of float, optional
         Static transmission error harmonics in µm.
 
@@ -225,7 +227,19 @@ def spur_gear_pair(*, module_mm, teeth, pressure_angle_deg, face_width_mm, torqu
     ha = _validate.positive("addendum_factor", addendum_factor)
     hf = _validate.real("dedendum_factor", dedendum_factor, f"finite and >= addendum_factor = {ha!r}",
                         lambda v: v >= ha)
-    harmonics = _validate.count("stiffness_harmonics", stiffness_harmonics, 1, 200)
+    # Data that only one way of finding a quantity reads are refused with the other way: given
+    # inertias take no bore or density, a given stiffness no number of harmonics of the estimate.
+    if inertia_kgm2 is not None and (bore_mm is not None or density_kg_m3 is not None):
+        raise ValueError(f"inertia_kgm2 is given, so bore_mm and density_kg_m3 (which estimate the inertias) would "
+                         f"change nothing: give one or the other, got "
+                         f"{'bore_mm' if bore_mm is not None else 'density_kg_m3'}")
+    if mesh_stiffness_N_per_m is not None and stiffness_harmonics is not None:
+        raise ValueError(f"stiffness_harmonics is the number of terms of ISO 6336-1's stiffness estimate, which a given "
+                         f"mesh_stiffness_N_per_m replaces (its harmonics are stiffness_cos_N_per_m, "
+                         f"stiffness_sin_N_per_m), got stiffness_harmonics = {stiffness_harmonics!r}")
+    bore_mm = (0.0, 0.0) if bore_mm is None else bore_mm
+    density_kg_m3 = STEEL_DENSITY if density_kg_m3 is None else density_kg_m3
+    harmonics = _validate.count("stiffness_harmonics", 5 if stiffness_harmonics is None else stiffness_harmonics, 1, 200)
     given = {k: v for k, v in (("backlash_um", backlash_um), ("backlash_circumferential_um", backlash_circumferential_um),
                                ("backlash_radial_um", backlash_radial_um)) if v is not None}
     if len(given) != 1:
