@@ -676,6 +676,10 @@ def _api_cases():
         ("from_gears stiffness and harmonics", lambda: GearPair.from_gears(**(spur | {"mesh_stiffness_N_per_m": 3e8,
                                                                                       "stiffness_harmonics": 7})),
          "stiffness_harmonics is the number of terms of ISO 6336-1's stiffness estimate"),
+        ("simulate t_eval and samples", lambda: simulate(fig5, t_eval=[1.0], samples_per_period=8, **short),
+         "give samples_per_period or t_eval, not both"),
+        ("response seeds and sweep_points", lambda: response_diagram(fig5, 0.5, 0.6, seeds=4, sweep_points=4),
+         r"give seeds \(sweep_points is its old name\), not both"),
         ("Dask inproc nothing", lambda: DaskExecutor("inproc://"), "an inproc:// address names a Dask scheduler"),
     ]
 

@@ -101,7 +101,7 @@ BLOCK_PERIODS = 50_000
 
 
 def simulate(model: GearPair, u0: float = 0.0, v0: float = 0.0, *, window: WindowOptions | None = None,
-             samples_per_period: int = 64, t_eval=None, max_steps: int | None = None, check: bool = False,
+             samples_per_period: int | None = None, t_eval=None, max_steps: int | None = None, check: bool = False,
              progress: bool | None = None, **settings) -> Trajectory:
     """Integrate eq. 2 from (u, u') = (u0, v0) at t = 0, exactly switching at u = ±1.
 
@@ -115,8 +115,9 @@ def simulate(model: GearPair, u0: float = 0.0, v0: float = 0.0, *, window: Windo
         as keywords (``transient=400``, ``periods=64``, ``phase=0.0``, ``rtol=1e-10``,
         ``atol=1e-12``, ``integrator="propagator"`` or ``"dop853"``). Poincaré points at
         Ωt = phase + 2πk, one per sampled period.
-    samples_per_period : int
-        Dense-output samples per forcing period over the window (0 for none).
+    samples_per_period : int, optional
+        Dense-output samples per forcing period over the window (default 64; 0 for none); not
+        with ``t_eval``.
     t_eval : array_like, optional
         Sorted times at which to sample instead, anywhere in [phase/Ω, t_end] (the transient
         included).
@@ -144,7 +145,11 @@ def simulate(model: GearPair, u0: float = 0.0, v0: float = 0.0, *, window: Windo
         raise _validate.KindError(f"model must be a GearPair, got {type(model).__name__}")
     window = window_options(window, **settings)
     y = np.array([_validate.state("u0", u0), _validate.state("v0", v0)])
-    samples_per_period = _validate.count("samples_per_period", samples_per_period, 0)
+    if t_eval is not None and samples_per_period is not None:
+        raise TypeError(f"give samples_per_period or t_eval, not both (t_eval sets the samples): got "
+                        f"samples_per_period={samples_per_period!r}")
+    samples_per_period = _validate.count("samples_per_period", 64 if samples_per_period is None else
+                                         samples_per_period, 0)
     total = window.transient + window.periods
     max_steps = _validate.count("max_steps", 100_000 + 5000 * total if max_steps is None else max_steps, 1)
     T = model.period

@@ -149,7 +149,7 @@ class _Collector:
 
 
 def response_diagram(model: GearPair, start: float, stop: float, *, parameter: str = "omega",
-                     phase: float = 0.0, seeds: int = 24, transient: int = 200,
+                     phase: float = 0.0, seeds: int | None = None, transient: int = 200,
                      max_period: int = 4, ds_max: float | None = None, max_points: int | None = None,
                      max_branches: int = 12, accuracy: float = ACCURACY, progress: bool | None = None,
                      sweep_points: int | None = None, integrator: str = DEFAULT_INTEGRATOR) -> ResponseDiagram:
@@ -202,8 +202,12 @@ def response_diagram(model: GearPair, start: float, stop: float, *, parameter: s
     _validate.interval("range", start, stop)
     check_parameter(model, parameter)
     if sweep_points is not None:  # the old name of ``seeds``; an error names what was given
+        if seeds is not None:
+            raise TypeError(f"give seeds (sweep_points is its old name), not both: got seeds={seeds!r}, "
+                            f"sweep_points={sweep_points!r}")
         _validate.count("sweep_points", sweep_points, 2)
         seeds = sweep_points
+    seeds = 24 if seeds is None else seeds
     _validate.count("seeds", seeds, 2)
     _validate.count("max_period", max_period, 1, 64)
     _validate.count("transient", transient, 0)
