@@ -128,7 +128,7 @@ CLI_CASES = [
     (["reproduce", "fig5a", "--out", "userdir.zarr"], "holds files gearpair did not write"),
     (["reproduce", "fig5a", "--out", "no/such/dir"], "--out must be in an existing folder"),
     (["section", "--period", "0"], "--period must be an integer in 1..64, got 0"),
-    (["section", "--regular-tol", "0"], "--regular-tol must be finite and > 0, got 0.0"),
+    (["section", "--regular-tol", "0"], "--regular-tol must be finite and in (0, 1] (half backlashes), got 0.0"),
     (["section", "--min-run", "0"], "--min-run must be an integer >= 1, got 0"),
     (["section", "--plot", "x.txt"], "--plot must end in"),
     (["section", "--plot", "existing.png"], "exists: pass --overwrite"),
@@ -329,6 +329,15 @@ CLI_CASES = [
     (["simulate", "--zeta", "1e300"], "zeta must be of magnitude <= 1e+06"),
     (["simulate", "--theta", "1e300"], "theta must be of magnitude <= 1e+06"),
     (["simulate", "--config", "model_huge_harmonic.toml"], "[model] forcing_cos[0] must be of magnitude <= 1e+06"),
+    (["section", "--tol", "1e-3"], "--tol does not apply to section (its rule is --regular-tol"),
+    (["section", "--max-period", "4"], "--max-period does not apply to section"),
+    (["section", "--samples-per-period", "4"], "--samples-per-period does not apply to section"),
+    (["section", "--max-steps", "1000"], "--max-steps does not apply to section"),
+    (["section", "--regular-tol", "1e300"], "--regular-tol must be finite and in (0, 1] (half backlashes), got 1e+300"),
+    (["section", "--regular-tol", "2"], "--regular-tol must be finite and in (0, 1]"),
+    (["reproduce", "--list", "--quick"], "--list only lists the panels; --quick would change nothing"),
+    (["reproduce", "--list", "fig5a"], "--list only lists the panels; NAME would change nothing"),
+    (["reproduce", "--list", "--out", "new"], "--out would change nothing"),
     # ---------------------------------------------------------------- plausible ranges, in the model's units (issue 19)
     (["simulate", "--omega", "1e300"], "omega must be finite, > 0 and <= 1000 (in units of the natural frequency)"),
     (["simulate", "--omega", "1001"], "omega must be finite, > 0 and <= 1000"),
@@ -501,6 +510,7 @@ def test_bad_command_line_input_is_one_line_exit_2_and_nothing_changes(workspace
 def _api_cases():
     from gearpair import GearPair, WindowOptions, preset, simulate, steady_state
     from gearpair.dynamics.bifurcation import sweep_values
+    from gearpair.dynamics.maps import interval_section
     from gearpair.steady import classify_poincare, motion_type
     from gearpair.dynamics import (StroboscopicMap, basins_of_attraction, bifurcation_diagram, lyapunov_exponents,
                                    parameter_map)
@@ -680,6 +690,7 @@ def _api_cases():
          "give samples_per_period or t_eval, not both"),
         ("response seeds and sweep_points", lambda: response_diagram(fig5, 0.5, 0.6, seeds=4, sweep_points=4),
          r"give seeds \(sweep_points is its old name\), not both"),
+        ("interval_section tol", lambda: interval_section(fig5, tol=1e300), r"tol must be finite and in \(0, 1\]"),
         ("Dask inproc nothing", lambda: DaskExecutor("inproc://"), "an inproc:// address names a Dask scheduler"),
     ]
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import sys
 
-from .options import (CommandOutputs, UsageError, add_integration_options, add_model_options, model_from_args,
+from .options import (GIVEN, CommandOutputs, UsageError, add_integration_options, add_model_options, model_from_args,
                       start_from_args, window_from_args)
 
 
@@ -45,6 +45,9 @@ def run(args) -> int:
     from ..reproduce import PANELS, run as reproduce, select
 
     if args.list:
+        given = [f"--{d}" for d in ("out", "quick", "overwrite") if getattr(args, d)] + (["NAME"] if args.names else [])
+        if given:
+            raise UsageError(f"gearpair: --list only lists the panels; {given[0]} would change nothing: remove it")
         for name, panel in PANELS.items():
             print(f"{name:8s} {panel.title}")
         return 0
@@ -73,13 +76,22 @@ def run_section(args) -> int:
     from .. import _validate
     from ..dynamics.maps import interval_section
 
+    from ..dynamics.maps import regular_tol
+
+    # The section neither classifies its window nor samples it densely: these would change nothing.
+    unused = [f"--{d.replace('_', '-')}" for d in ("tol", "max_period", "samples_per_period", "max_steps")
+              if d in getattr(args, GIVEN, ())]
+    if unused:
+        raise UsageError(f"gearpair: {unused[0]} does not apply to section (its rule is --regular-tol, its samples "
+                         f"the section points): remove it")
     model, options = model_from_args(args)
     u0, v0 = start_from_args(args, options)
     for key in ("samples_per_period", "max_steps"):
-        options.pop(key, None)
+        if key in options:
+            raise UsageError(f"gearpair: {args.config}: [simulate] {key} does not apply to section")
     window = window_from_args(args, {"periods": 2000} | options)
     _validate.count("--period", args.period, 1, 64)
-    _validate.positive("--regular-tol", args.regular_tol)
+    regular_tol("--regular-tol", args.regular_tol)
     _validate.count("--min-run", args.min_run, 1)
     outputs = CommandOutputs(args, ())
     section = interval_section(model, u0, v0, window=window, period=args.period, tol=args.regular_tol,

@@ -130,6 +130,17 @@ class IntervalSection:
         return self.trajectory.poincare[(t >= start) & (t < stop)]
 
 
+# The loosest "returns within tol" of an interval section, in half backlashes: a return farther
+# than the half backlash itself is no return to the cycle (tol = 1e300 calls every section regular).
+MAX_REGULAR_TOL = 1.0
+
+
+def regular_tol(name: str, value) -> float:
+    """The distance of a regular return, in (0, MAX_REGULAR_TOL] half backlashes."""
+    return _validate.real(name, value, f"finite and in (0, {MAX_REGULAR_TOL:g}] (half backlashes)",
+                          lambda x: 0.0 < x <= MAX_REGULAR_TOL)
+
+
 def interval_section(model, u0: float = 0.0, v0: float = 0.0, *, window: WindowOptions | None = None,
                      period: int = 4, tol: float = 1e-2, min_run: int = 8, samples_per_period: int = 32,
                      **settings) -> IntervalSection:
@@ -146,7 +157,8 @@ def interval_section(model, u0: float = 0.0, v0: float = 0.0, *, window: WindowO
     period : int
         n of the regular motion (4 near the paper's crisis at Ω ≈ 0.2213).
     tol : float
-        A section point is regular when it returns within ``tol`` after n sections.
+        A section point is regular when it returns within ``tol`` (half backlashes, at most
+        ``MAX_REGULAR_TOL`` = 1) after n sections.
     min_run : int
         Regular runs shorter than this many sections count as irregular (a chaotic
         orbit passes near the old cycle now and then).
@@ -156,7 +168,7 @@ def interval_section(model, u0: float = 0.0, v0: float = 0.0, *, window: WindowO
     window = window_options(window, dict(periods=2000), **settings)
     period = _validate.count("period", period, 1)
     min_run = _validate.count("min_run", min_run, 1)
-    tol = _validate.positive("tol", tol)
+    tol = regular_tol("tol", tol)
     tr = simulate(model, u0, v0, window=window, samples_per_period=samples_per_period, check=True)
     P = tr.poincare
     K = P.shape[0]
