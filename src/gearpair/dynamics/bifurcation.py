@@ -18,7 +18,7 @@ from ..encoding import Status, describe, type_code, type_from_code
 from ..options import WindowOptions, window_options
 from ..results import BifurcationDiagram
 from ..steady import classify_poincare
-from ..stopping import check, stoppable
+from ..stopping import Interrupted, check, stoppable
 from ..stores import VARIABLE_ATTRS, SweepStore, as_output
 from ..system import check_parameter, with_parameter
 from .lyapunov import check_blocks, exponents_from_logs
@@ -206,8 +206,11 @@ def _sweep(models, values, parameter, begin, y, window, first_transient, lyapuno
 
     for i in range(begin, N):
         m = models[i]
-        w = StroboscopicMap(m, window).window(y[0], y[1], transient=first_transient if i == 0 else None,
-                                              variational=lyapunov)
+        try:
+            w = StroboscopicMap(m, window).window(y[0], y[1], transient=first_transient if i == 0 else None,
+                                                  variational=lyapunov)
+        except Interrupted as exc:  # a stop taken inside the window (the kernels' first compilation)
+            raise Interrupted(exc.signum, stored(i)) from None
         row = {"status": w.status, "final": w.y_end}
         if w.status.ok:
             period, mtype, deviation, _, _ = classify_poincare(w.points, w.u_min, w.u_max, tol=window.tol,

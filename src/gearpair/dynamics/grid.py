@@ -24,7 +24,7 @@ from .._kernels.contract import OMEGA, SUCCESS, TYPE_NONE
 from .._kernels.window import batch_kernel
 from ..encoding import NOT_PERIODIC, describe
 from ..options import WindowOptions
-from ..stopping import check, stoppable
+from ..stopping import Interrupted, check, stoppable
 from ..stores import VARIABLE_ATTRS, GridStore, as_output
 
 __all__ = ["GridJob", "ChunkSettings", "ChunkTask", "compute_chunk", "run_grid", "DEFAULT_CHUNK_POINTS"]
@@ -275,17 +275,20 @@ def run_grid(job: GridJob, executor=None, *, store=None, resume: bool = False, c
 
     with stoppable(), bar:
         tasks = ((k, job.task(chunk_rows(k)[0] * n2, chunk_rows(k)[1] * n2)) for k in todo)
-        for k, result in executor.map_chunks(compute_chunk, tasks):
-            r0, r1 = chunk_rows(k)
-            if grid_store is not None:
-                grid_store.write(k, r0, r1, result, n2)
-            else:
-                for name, values in result.items():
-                    memory[name][r0:r1] = values.reshape((r1 - r0, n2) + values.shape[1:])
-            bar.update(n2 * (r1 - r0))
-            if on_chunk is not None:
-                on_chunk(k)
-            check(stored)
+        try:
+            for k, result in executor.map_chunks(compute_chunk, tasks):
+                r0, r1 = chunk_rows(k)
+                if grid_store is not None:
+                    grid_store.write(k, r0, r1, result, n2)
+                else:
+                    for name, values in result.items():
+                        memory[name][r0:r1] = values.reshape((r1 - r0, n2) + values.shape[1:])
+                bar.update(n2 * (r1 - r0))
+                if on_chunk is not None:
+                    on_chunk(k)
+                check(stored)
+        except Interrupted as exc:  # also a stop taken inside a chunk (the kernels' first compilation)
+            raise Interrupted(exc.signum, stored()) from None
     if grid_store is not None:
         grid_store.finish()
         return grid_store.load()
