@@ -409,3 +409,25 @@ def test_ctrl_c_during_the_first_compilation_stops_in_one_line(tmp_path):
     assert proc.returncode == 130, err
     assert len(err.strip().splitlines()) == 1 and "compilation" in err and "Traceback" not in err, err
     assert not (tmp_path / "t.csv").exists()
+
+
+def test_resume_refuses_a_chunk_size_the_store_does_not_have(capsys, tmp_path):
+    # --resume keeps the store's chunking: another --chunk-size would change nothing, so it is
+    # refused, and the store is left as it was.
+    import hashlib
+
+    store = tmp_path / "b.zarr"
+    argv = ["basins", "--u-points", "4", "--v-points", "4", "--transient", "10", "--periods", "4", "--workers", "1",
+            "--out", str(store)]
+    assert run(capsys, *argv, "--chunk-size", "8")[0] == 0
+
+    def digest():
+        return {str(p.relative_to(store)): hashlib.sha256(p.read_bytes()).hexdigest()
+                for p in sorted(store.rglob("*")) if p.is_file()}
+
+    before = digest()
+    code, out, err = run(capsys, *argv, "--chunk-size", "4", "--resume")
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    assert "is chunked in 2 rows, which --resume keeps: give chunk_size 8 or none" in err
+    assert digest() == before
+    assert run(capsys, *argv, "--chunk-size", "8", "--resume")[0] == 0

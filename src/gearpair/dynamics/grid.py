@@ -248,7 +248,12 @@ def run_grid(job: GridJob, executor=None, *, store=None, resume: bool = False, c
     ds, encoding = template(job, rows)
     grid_store = GridStore(output, ds, encoding, rows) if output is not None and output.store else None
     if grid_store is not None:
-        rows = grid_store.rows  # the store's chunking, whatever chunk_size says now
+        if resume and chunk_size is not None and max(1, chunk_size // n2) != grid_store.rows:
+            # The store keeps its chunking: a new chunk_size would change nothing.
+            raise ValueError(f"chunk_size {chunk_size} would chunk the grid in {max(1, chunk_size // n2)} rows, but "
+                             f"{grid_store.path} is chunked in {grid_store.rows} rows, which --resume keeps: give "
+                             f"chunk_size {grid_store.rows * n2} or none")
+        rows = grid_store.rows  # the store's chunking
         done = grid_store.done
     else:
         done = np.zeros(ds.sizes["chunk"], dtype=bool)
