@@ -362,6 +362,7 @@ CLI_CASES = [
     (["simulate", "--config", "gear_damping_negative.toml"], "[gears] damping_ratio must be in [0, 1]"),
     (["simulate", "--config", "gear_backlash_huge.toml"], "[gears] backlash_um must be below the module (3 mm = 3000 µm)"),
     (["simulate", "--config", "gear_backlash_circ.toml"], "backlash_circumferential_um must be below the module"),
+    (["simulate", "--config", "physical_overdamped.toml"], "[physical] c = 1e+06 N s/m gives a damping ratio zeta"),
     (["simulate", "--config", "gear_module_tiny.toml"], "[gears] module_mm must be in [0.05, 100] mm (finite), got 1e-12"),
     (["simulate", "--config", "gear_module_huge.toml"], "module_mm must be in [0.05, 100] mm (finite), got 1000.0"),
     (["gears", "--config", "gear_module_tiny.toml"], "module_mm must be in [0.05, 100] mm"),
@@ -442,6 +443,8 @@ CONFIGS = {
     "foreign_simulate.toml": "[model]\nzeta = 0.02\nomega = 0.6\n[simulate]\nperiods = 200\n",
     "foreign_gears.toml": "[gears]\n" + "\n".join(f"{k} = {v}" for k, v in _GEARS.items()) + "\n[simulate]\nperiods = 200\n",
     "paper_eps0_mu.toml": "[paper]\neps = 0\nmu = 1\nf0 = 0.3\nf1 = 2.5\nomega = 0.6\n",
+    "physical_overdamped.toml": "[physical]\nJ1 = 1e-3\nJ2 = 3e-3\nR1 = 0.035\nR2 = 0.056\nk0 = 3e8\nc = 1e6\n"
+                                "b = 5e-5\nomega_mesh = 4000\n",
     "physical_z1.toml": "[physical]\nJ1 = 1e-3\nJ2 = 3e-3\nR1 = 0.035\nR2 = 0.056\nk0 = 3e8\nc = 800\nb = 5e-5\n"
                         "omega_mesh = 4000\nM1 = 100\nz1 = 25\n",
     **{f"gear_{name}.toml": "[gears]\n" + "\n".join(f"{k} = {v}" for k, v in (_GEARS | change).items()

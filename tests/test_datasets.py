@@ -72,7 +72,7 @@ def test_an_orbit_diagram_has_the_parameter_as_its_index_and_round_trips(tmp_pat
 
 def test_the_command_line_writes_the_dataset_and_its_stores_open_back(tmp_path, capsys):
     nc, store = tmp_path / "run.nc", tmp_path / "map.zarr"
-    assert main(["simulate", "--u0", "1.5", "--transient", "20", "--periods", "4", "--plot-periods", "4",
+    assert main(["simulate", "--u0", "1.5", "--transient", "20", "--periods", "4",
                  "--out", str(nc)]) == 0
     with xr.open_dataset(nc) as ds:
         _cf(ds)

@@ -460,6 +460,9 @@ class GearPair:
             omega0 = derived("omega0", np.sqrt(k0 / m))
             force = derived("k0 b", k0 * b)
             zeta = derived("zeta", c / (2.0 * np.sqrt(m * k0)))
+            if zeta > 1.0:  # gear meshes measure 0.03-0.17: an overdamped one is a unit mistake in c
+                raise ValueError(f"c = {float(c):g} N s/m gives a damping ratio zeta = c / (2 sqrt(m k0)) = {zeta:.4g}, "
+                                 f"which must be <= 1 (a gear mesh is not overdamped)")
             omega = derived("Omega", omega_mesh / omega0)
             f0 = derived("f0", (R1 * J2 * M1 - R2 * J1 * M2) / denom / force)
 
