@@ -201,7 +201,6 @@ CLI_CASES = [
     (["map", "--x-range", "0.2", "0.3", "--y-range", "0", "1", "--x-points", "1"], "--x-points must be >= 2 when START"),
     (["map", "--x-range", "0.2", "0.3", "--y-range", "0", "1", "--workers", "0"], "--workers must be an integer >= 1"),
     (["map", "--x-range", "0.2", "0.3", "--y-range", "0", "1", "--periods", "1"], "periods must be >= 2"),
-    (["map", "--x-range", "0.2", "0.3", "--y-range", "0", "1", "--periods", "4"], "blocks must be an integer in 2..4"),
     (["map", "--x-range", "0.2", "0.3", "--y-range", "0", "1", "--x-points", "100000", "--y-points", "100000"],
      "GiB of memory"),
     (["map", "--x-range", "0.2", "0.3", "--y-range", "0", "1", "--out", "x.txt"], "--out must end in .zarr, .nc"),

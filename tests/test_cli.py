@@ -331,6 +331,16 @@ def test_a_config_s_poincare_phase_is_an_alias_of_phase(capsys, tmp_path):
     assert docs[0]["poincare"] == docs[1]["poincare"] and docs[0]["phase"] == docs[1]["phase"] == 1.0
 
 
+def test_the_default_blocks_follow_periods(capsys):
+    # The Lyapunov estimate's default blocks are min(8, periods): a short valid window runs.
+    code, out, err = run(capsys, "lyapunov", "--transient", "10", "--periods", "4", "--json")
+    assert code == 0, err
+    assert json.loads(out)["blocks"] == 4
+    code, out, err = run(capsys, "map", "--x-range", "0.5", "0.6", "--y-range", "0.2", "0.3", "--x-points", "2",
+                         "--y-points", "2", "--transient", "10", "--periods", "4", "--workers", "1")
+    assert code == 0, err
+
+
 def test_the_default_plot_periods_follow_periods(capsys, tmp_path):
     # The default is min(8, --periods): a valid --periods is never refused for a default.
     code, out, err = run(capsys, "simulate", "--transient", "60", "--periods", "4")

@@ -69,7 +69,7 @@ def register(sub) -> None:
     p.add_argument("--lyapunov", action=Switch, default=False,
                    help="also both Lyapunov exponents at each value (default --no-lyapunov)")
     p.add_argument("--blocks", type=int, default=None,
-                   help="blocks for the Lyapunov convergence estimate (default 8; only with --lyapunov)")
+                   help="blocks for the Lyapunov convergence estimate (default min(8, --periods); only with --lyapunov)")
     add_output_options(p, ".csv, .nc or .zarr (.zarr: written value by value, resumable)", resumable=True)
     add_waterfall_option(p)
     p.set_defaults(run=run_bifurcation)
@@ -80,7 +80,8 @@ def register(sub) -> None:
         "Poincaré section; the exponents' sum must equal -2ζ (for exponents along a sweep: bifurcation --lyapunov).")
     add_model_options(p)
     _add_window_options(p, 2000, classify=False)
-    p.add_argument("--blocks", type=int, default=8, help="blocks for the convergence estimate (default 8)")
+    p.add_argument("--blocks", type=int, default=None,
+                   help="blocks for the convergence estimate (default min(8, --periods))")
     add_output_options(p, ".csv, .nc or .zarr (running estimates)")
     p.set_defaults(run=run_lyapunov)
 
@@ -187,7 +188,7 @@ def run_bifurcation(args) -> int:
     if args.blocks is not None and not args.lyapunov:
         raise UsageError(f"gearpair: --blocks is the Lyapunov estimate's: it needs --lyapunov, got --blocks {args.blocks}")
     if args.lyapunov:
-        check_blocks(8 if args.blocks is None else args.blocks, window.periods)
+        check_blocks(args.blocks, window.periods)
     outputs = _outputs(args, "DIAGRAM")
     diagram = bifurcation_diagram(
         model, args.param, values, **_start(args), window=window, first_transient=args.first_transient,
@@ -320,7 +321,7 @@ def run_map(args) -> int:
     xs = sweep_values(*args.x_range, args.x_points, name="--x-points")
     ys = sweep_values(*args.y_range, args.y_points, name="--y-points")
     if args.lyapunov:
-        check_blocks(8, window.periods)
+        check_blocks(None, window.periods)
     _check_execution(args)
     outputs = _outputs(args, "GRID")
     with _executor(args) as ex:

@@ -93,7 +93,7 @@ def bifurcation_diagram(model, parameter: str = "omega", values=None, *, start=N
         Also compute both Lyapunov exponents along each sampled window (the window is then
         integrated with the variational equations, which take part in step-size control).
     blocks : int, optional
-        Blocks for the Lyapunov convergence estimate (default 8); only with ``lyapunov``.
+        Blocks for the Lyapunov convergence estimate (default min(8, periods)); only with ``lyapunov``.
     progress : bool or None
         A progress bar (tqdm): True always, False never, None (default) in a notebook or on a terminal.
     store : path or Output, optional
@@ -134,7 +134,7 @@ def bifurcation_diagram(model, parameter: str = "omega", values=None, *, start=N
     lyapunov = _validate.flag("lyapunov", lyapunov)
     if not lyapunov and blocks is not None:
         raise ValueError(f"blocks is the Lyapunov convergence estimate's: it needs lyapunov=True, got blocks={blocks!r}")
-    blocks = check_blocks(8 if blocks is None else blocks, window.periods) if lyapunov else 8
+    blocks = check_blocks(blocks, window.periods) if lyapunov else 8  # (8: the store's key, as before)
     y0 = np.array([_validate.state("u0", u0), _validate.state("v0", v0)])
     y = y0
     check_values_memory(values.size, window)

@@ -55,7 +55,7 @@ def exponents_from_logs(logs: np.ndarray, period: float, blocks: int = 8) -> tup
 
 
 def lyapunov_exponents(model, u0: float = 0.0, v0: float = 0.0, *, window: WindowOptions | None = None,
-                       blocks: int = 8, **settings) -> LyapunovExponents:
+                       blocks: int | None = None, **settings) -> LyapunovExponents:
     """Both Lyapunov exponents of the attractor reached from (u0, v0).
 
     Parameters
@@ -69,7 +69,8 @@ def lyapunov_exponents(model, u0: float = 0.0, v0: float = 0.0, *, window: Windo
         ``phase`` of the section where Φ is re-orthonormalized; the tolerances, in whose error
         control the variational components take part. Or any of them as keywords.
     blocks : int
-        Number of blocks for the convergence estimate (2 <= blocks <= periods).
+        Number of blocks for the convergence estimate (2 <= blocks <= periods; default
+        min(8, periods)).
 
     Returns
     -------
@@ -92,6 +93,14 @@ def lyapunov_exponents(model, u0: float = 0.0, v0: float = 0.0, *, window: Windo
                              status=run.status)
 
 
+# Blocks of the convergence estimate unless told: 8, or one per period of a shorter window (a
+# default is valid for every valid window: `map --periods 4` was refused for the default 8).
+DEFAULT_BLOCKS = 8
+
+
 def check_blocks(blocks, periods: int) -> int:
-    """The number of blocks of the convergence estimate: 2 <= blocks <= periods."""
+    """The number of blocks of the convergence estimate: 2 <= blocks <= periods; None is the
+    default, min(DEFAULT_BLOCKS, periods)."""
+    if blocks is None:
+        return min(DEFAULT_BLOCKS, periods)
     return _validate.count("blocks", blocks, 2, periods)

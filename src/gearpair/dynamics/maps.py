@@ -65,7 +65,7 @@ def parameter_map(model, x, y, *, u0: float = 0.0, v0: float = 0.0, window: Wind
     check_memory(xv.size * yv.size, window, kept=keep)
     if not lyapunov and blocks is not None:
         raise ValueError(f"blocks is the Lyapunov convergence estimate's: it needs lyapunov=True, got blocks={blocks!r}")
-    blocks = check_blocks(8 if blocks is None else blocks, window.periods) if lyapunov else 0
+    blocks = check_blocks(blocks, window.periods) if lyapunov else 0
     y0 = np.array([_validate.state("u0", u0), _validate.state("v0", v0)])
     smaps = [StroboscopicMap(with_parameter(with_parameter(model, xn, a), yn, b), window) for a in xv for b in yv]
     H = max(s.harm.shape[1] for s in smaps)
