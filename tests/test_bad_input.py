@@ -333,6 +333,7 @@ CLI_CASES = [
     (["section", "--samples-per-period", "4"], "--samples-per-period does not apply to section"),
     (["section", "--max-steps", "1000"], "--max-steps does not apply to section"),
     (["section", "--regular-tol", "1e300"], "--regular-tol must be finite and in (0, 1] (half backlashes), got 1e+300"),
+    (["section", "--periods", "3"], "periods must be > period = 4 (a return after n sections needs more than n"),
     (["section", "--regular-tol", "2"], "--regular-tol must be finite and in (0, 1]"),
     (["reproduce", "--list", "--quick"], "--list only lists the panels; --quick would change nothing"),
     (["reproduce", "--list", "fig5a"], "--list only lists the panels; NAME would change nothing"),

@@ -76,7 +76,9 @@ def run(args) -> int:
 
 def _summary(trajectory, steady, outputs) -> str:
     m = trajectory.model
-    if steady.periodic:
+    if trajectory.window.periods < 2:  # one period shows no repetition: nothing to call periodic or not
+        what = "one sampled period: too short to be classified (--periods >= 2 to tell a period)"
+    elif steady.periodic:
         what = f"period-{steady.period} motion of type {steady.type.value}"
     else:
         what = (f"not periodic to tol within {trajectory.window.periods} periods "

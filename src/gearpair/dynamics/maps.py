@@ -169,6 +169,9 @@ def interval_section(model, u0: float = 0.0, v0: float = 0.0, *, window: WindowO
     period = _validate.count("period", period, 1)
     min_run = _validate.count("min_run", min_run, 1)
     tol = regular_tol("tol", tol)
+    if window.periods <= period:  # no section could return after n sections: none would be regular
+        raise ValueError(f"periods must be > period = {period} (a return after n sections needs more than n of "
+                         f"them), got {window.periods}")
     tr = simulate(model, u0, v0, window=window, samples_per_period=samples_per_period, check=True)
     P = tr.poincare
     K = P.shape[0]
