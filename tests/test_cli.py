@@ -441,3 +441,43 @@ def test_resume_refuses_a_chunk_size_the_store_does_not_have(capsys, tmp_path):
     assert "is chunked in 2 rows, which --resume keeps: give chunk_size 8 or none" in err
     assert digest() == before
     assert run(capsys, *argv, "--chunk-size", "8", "--resume")[0] == 0
+
+
+def test_a_lost_dask_scheduler_is_one_line(tmp_path):
+    # distributed's client logs its reconnection attempts with their tracebacks (36 lines were
+    # seen) before the run can say that the scheduler is lost: the run must say it in one line.
+    import json as _json
+    import os
+    import time
+
+    pytest.importorskip("distributed")
+    quiet = dict(stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    info = tmp_path / "scheduler.json"
+    scheduler = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
+                                  "--port", "0", "--scheduler-file", str(info), "--no-dashboard"], **quiet)
+    worker = None
+    try:
+        deadline = time.monotonic() + 60
+        while not info.exists() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        time.sleep(0.2)
+        address = _json.loads(info.read_text())["address"]
+        worker = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address, "--no-nanny",
+                                   "--nthreads", "1", "--no-dashboard"], env=dict(os.environ), **quiet)
+        store = tmp_path / "lost.zarr"
+        # A job of minutes on one worker: the scheduler goes away long before it ends.
+        run = subprocess.Popen([sys.executable, "-m", "gearpair", "basins", "--scheduler", address, "--u-points", "100",
+                                "--v-points", "100", "--transient", "5000", "--chunk-size", "100", "--out", str(store)],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+        while not store.exists() and run.poll() is None and time.monotonic() < deadline + 60:
+            time.sleep(0.1)
+        time.sleep(2.0)
+        scheduler.kill()
+        out, err = run.communicate(timeout=180)
+        assert run.returncode == 1, err
+        assert len(err.strip().splitlines()) == 1 and "lost the Dask scheduler" in err, err
+    finally:
+        for p in (worker, scheduler):
+            if p is not None and p.poll() is None:
+                p.kill()
+                p.wait()
