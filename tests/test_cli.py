@@ -313,6 +313,17 @@ def test_the_old_response_spellings_are_aliases_of_the_current_names(capsys, old
     assert json.loads(a[1])["branches"] == json.loads(b[1])["branches"]
 
 
+def test_the_keyword_sweep_points_is_an_alias_of_seeds():
+    from gearpair import preset
+    from gearpair.periodic import response_diagram
+
+    a = response_diagram(preset("fig5"), 1.0, 1.4, sweep_points=3, max_branches=1, progress=False)
+    b = response_diagram(preset("fig5"), 1.0, 1.4, seeds=3, max_branches=1, progress=False)
+    assert a.seeds == b.seeds and len(a.branches) == len(b.branches)
+    for x, y in zip(a.branches, b.branches):
+        np.testing.assert_array_equal(x.values, y.values)
+
+
 def test_basins_points_is_an_alias_of_u_points_and_v_points(capsys):
     argv = ["basins", "--transient", "5", "--periods", "4", "--workers", "1", "--json"]
     a = run(capsys, *argv, "--points", "3", "2")

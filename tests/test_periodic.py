@@ -97,7 +97,7 @@ def test_linear_branch_equals_closed_form_frequency_response():
 
 
 def test_fig5_response_diagram_shows_the_papers_branches():
-    diagram = response_diagram(preset("fig5"), 0.3, 1.6, sweep_points=12)
+    diagram = response_diagram(preset("fig5"), 0.3, 1.6, seeds=12)
     period_one = [b for b in diagram.branches if b.period == 1]
     assert period_one
     # Three stable period-1 motions of types I, II and III coexist at Ω = 0.61.
@@ -187,7 +187,7 @@ def test_period_doubling_is_located_and_the_doubled_branch_followed():
     # Fig. 10 case: the period-1 type III motion the paper shows at Ω = 0.226 loses stability
     # by period doubling on the way to the n = 2 motion of Ω = 0.22195 (paper Fig. 10(a, b)).
     model = preset("fig10", omega=0.226)
-    diagram = response_diagram(model, 0.2262, 0.2252, sweep_points=2, ds_max=0.0002, max_period=2,
+    diagram = response_diagram(model, 0.2262, 0.2252, seeds=2, ds_max=0.0002, max_period=2,
                                transient=1500)
     one = [b for b in diagram.branches if b.period == 1]
     two = [b for b in diagram.branches if b.period == 2]
