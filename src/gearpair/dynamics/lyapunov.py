@@ -82,6 +82,9 @@ def lyapunov_exponents(model, u0: float = 0.0, v0: float = 0.0, *, window: Windo
     check_memory(3, window)
     u0 = _validate.state("u0", u0)
     v0 = _validate.state("v0", v0)
+    from ..execution import announce_work
+
+    announce_work("lyapunov", window.transient + window.periods, window.integrator)
     run = StroboscopicMap(model, window).window(u0, v0, variational=True)
     if run.status.ok:
         exponents, error, history = exponents_from_logs(run.logs, model.period, blocks)
