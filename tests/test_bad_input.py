@@ -338,6 +338,10 @@ CLI_CASES = [
     (["reproduce", "--list", "--quick"], "--list only lists the panels; --quick would change nothing"),
     (["reproduce", "--list", "fig5a"], "--list only lists the panels; NAME would change nothing"),
     (["reproduce", "--list", "--out", "new"], "--out would change nothing"),
+    (["gears", "--config", "gears.toml", "--quiet", "--verbose"], "not allowed with argument -q/--quiet"),
+    (["response", "--param", "zeta", "--range", "0.9", "1.0", "--zeta", "0.1"], "--zeta cannot be combined with sweeping"),
+    (["bifurcation", "--u0", "1e300", "--range", "0.2", "0.3", "--points", "2"], "--u0 must be of magnitude <= 1e+06"),
+    (["gears", "--config", "gears.toml", "--speed-rpm", "1e12"], "ω1 R1 <= 200 m/s"),
     # ---------------------------------------------------------------- plausible ranges, in the model's units (issue 19)
     (["simulate", "--omega", "1e300"], "omega must be finite, > 0 and <= 1000 (in units of the natural frequency)"),
     (["simulate", "--omega", "1001"], "omega must be finite, > 0 and <= 1000"),
