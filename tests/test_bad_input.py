@@ -382,6 +382,9 @@ CLI_CASES = [
     (["lyapunov", "--atol", "1"], "atol must be finite and in (0, 0.01]"),
     (["orbit", "--tol", "1e300"], "--tol must be finite and in (0, 1e-07], got 1e+300"),
     (["orbit", "--tol", "1e-3"], "--tol must be finite and in (0, 1e-07]"),
+    (["simulate", "--rtol", "1e-6"], "--rtol is a tolerance of DOP853; the propagator integrates this model to rounding"),
+    (["simulate", "--atol", "1e-9", "--phase", "1"], "--atol is a tolerance of DOP853"),
+    (["simulate", "--config", "section_rtol.toml"], "--rtol is a tolerance of DOP853"),
     (["simulate", "--config", "section_atol.toml"], "[simulate] atol must be finite and in (0, 0.01]"),
     # ---------------------------------------------------------------- degenerate grids (issue 19)
     (["basins", "--u-range", "1", "1"], "--u-points must be 1 when START = STOP (every value would be 1), got 100"),
@@ -441,6 +444,7 @@ CONFIGS = {
     "section_orbit.toml": "[model]\nzeta = 0.02\nomega = 0.6\n[orbit]\nu0 = 1.5\nv0 = 0\ntransient = 100\n",
     "model_huge_harmonic.toml": "[model]\nzeta = 0.02\nomega = 0.6\nforcing_cos = [1e300]\n",
     "section_plot_periods.toml": "[model]\nzeta = 0.02\nomega = 0.6\n[simulate]\nplot_periods = 4\n",
+    "section_rtol.toml": "[model]\nzeta = 0.02\nomega = 0.6\n[simulate]\nrtol = 1e-8\n",
     "section_atol.toml": "[model]\nzeta = 0.02\nomega = 0.6\n[simulate]\natol = 1e300\n",
     "alias_phase.toml": "[model]\nzeta = 0.02\nomega = 0.6\n[simulate]\npoincare_phase = 7.0\n",
     "foreign_basins.toml": "[model]\nzeta = 0.02\nomega = 0.6\n[basins]\nu_points = 5\n",

@@ -492,3 +492,11 @@ def test_a_lost_dask_scheduler_is_one_line(tmp_path):
             if p is not None and p.poll() is None:
                 p.kill()
                 p.wait()
+
+
+def test_dop853_tolerances_change_a_dop853_run(capsys):
+    # The refusal of --rtol with the propagator is for tolerances that would change nothing;
+    # with DOP853 they are its step control (a looser one takes fewer steps).
+    tight = json.loads(run(capsys, "simulate", *FAST, "--integrator", "dop853", "--rtol", "1e-12", "--json")[1])
+    loose = json.loads(run(capsys, "simulate", *FAST, "--integrator", "dop853", "--rtol", "1e-6", "--json")[1])
+    assert loose["stats"]["steps"] < tight["stats"]["steps"]
