@@ -385,6 +385,7 @@ CLI_CASES = [
     (["simulate", "--rtol", "1e-6"], "--rtol is a tolerance of DOP853; the propagator integrates this model to rounding"),
     (["simulate", "--atol", "1e-9", "--phase", "1"], "--atol is a tolerance of DOP853"),
     (["simulate", "--config", "section_rtol.toml"], "--rtol is a tolerance of DOP853"),
+    (["section", "--rtol", "1e-6"], "--rtol is a tolerance of DOP853"),
     (["simulate", "--config", "section_atol.toml"], "[simulate] atol must be finite and in (0, 0.01]"),
     # ---------------------------------------------------------------- degenerate grids (issue 19)
     (["basins", "--u-range", "1", "1"], "--u-points must be 1 when START = STOP (every value would be 1), got 100"),

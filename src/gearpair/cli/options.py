@@ -325,6 +325,21 @@ def model_from_args(args, swept=()):
     return model, options
 
 
+def check_tolerances_are_used(args, model, window) -> None:
+    """--rtol/--atol are DOP853's: with the propagator they serve only a model out of its reach,
+    which it hands to DOP853. For a model it takes (its tables, cached, are the run's own) they
+    would change nothing, and are refused."""
+    given = [f"--{k}" for k in ("rtol", "atol") if k in getattr(args, GIVEN, ())]
+    if not given or window.integrator != "propagator":
+        return
+    from ..integrate import propagator_tables
+
+    starts = {0.0, window.phase / model.omega}
+    if all(propagator_tables(model, t0) is not None for t0 in starts):
+        raise UsageError(f"gearpair: {given[0]} is a tolerance of DOP853; the propagator integrates this model to "
+                         f"rounding and would not use it: give --integrator dop853, or drop {given[0]}")
+
+
 def check_range_units(model, parameter: str, flag: str, span) -> None:
     """A range of Ω given to a model that has a speed in rpm is refused: its sweep is in rpm
     (--speed-range), as its file's speed_range_rpm is; `--range 3000 20000` meant as rpm would

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import sys
 
-from .options import (GIVEN, CommandOutputs, UsageError, add_integration_options, add_model_options, model_from_args,
+from .options import (GIVEN, CommandOutputs, check_tolerances_are_used, UsageError, add_integration_options, add_model_options, model_from_args,
                       start_from_args, window_from_args)
 
 
@@ -90,6 +90,7 @@ def run_section(args) -> int:
         if key in options:
             raise UsageError(f"gearpair: {args.config}: [simulate] {key} does not apply to section")
     window = window_from_args(args, {"periods": 2000} | options)
+    check_tolerances_are_used(args, model, window)
     _validate.count("--period", args.period, 1, 64)
     regular_tol("--regular-tol", args.regular_tol)
     _validate.count("--min-run", args.min_run, 1)

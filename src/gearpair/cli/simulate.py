@@ -5,8 +5,8 @@ from __future__ import annotations
 import sys
 
 from .options import (SIMULATE_FLAGS, CommandOutputs, UsageError, add_integration_options, add_model_options,
-                      add_output_options, model_from_args, progress_from_args, start_from_args,
-                      window_from_args)
+                      add_output_options, check_tolerances_are_used, model_from_args, progress_from_args,
+                      start_from_args, window_from_args)
 
 
 def register(sub) -> None:
@@ -50,7 +50,7 @@ def run(args) -> int:
     plot_periods = min(8, window.periods) if args.plot_periods is None else args.plot_periods
     if args.plot is not None and samples == 0:
         raise UsageError("gearpair: --plot needs --samples-per-period >= 1")
-    _check_tolerances_are_used(args, model, window)
+    check_tolerances_are_used(args, model, window)
     outputs = CommandOutputs(args, files.TRAJECTORY_SUFFIXES)
     trajectory = simulate(model, u0, v0, window=window, samples_per_period=samples, max_steps=max_steps,
                           progress=progress_from_args(args))
@@ -73,23 +73,6 @@ def run(args) -> int:
     else:
         print(_summary(trajectory, steady, outputs))
     return 0
-
-
-def _check_tolerances_are_used(args, model, window) -> None:
-    """--rtol/--atol are DOP853's: with the propagator they serve only a model out of its reach,
-    which it hands to DOP853. For a model it takes (its tables, cached, are the run's own) they
-    would change nothing, and are refused."""
-    from .options import GIVEN
-
-    given = [f"--{k}" for k in ("rtol", "atol") if k in getattr(args, GIVEN, ())]
-    if not given or window.integrator != "propagator":
-        return
-    from ..integrate import propagator_tables
-
-    starts = {0.0, window.phase / model.omega}
-    if all(propagator_tables(model, t0) is not None for t0 in starts):
-        raise UsageError(f"gearpair: {given[0]} is a tolerance of DOP853; the propagator integrates this model to "
-                         f"rounding and would not use it: give --integrator dop853, or drop {given[0]}")
 
 
 def _summary(trajectory, steady, outputs) -> str:
