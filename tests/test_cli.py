@@ -180,7 +180,7 @@ def test_orbit_that_does_not_converge_exits_1(capsys):
 
 def test_response_json_schema(capsys, tmp_path):
     csv_path = tmp_path / "r.csv"
-    code, out, err = run(capsys, "response", "--omega-range", "1.0", "1.4", "--sweep-points", "3",
+    code, out, err = run(capsys, "response", "--range", "1.0", "1.4", "--seeds", "3",
                          "--json", "--out", str(csv_path))
     assert code == 0, err
     doc = json.loads(out)
@@ -204,17 +204,17 @@ def test_response_budget_is_said_in_the_text_output_and_failed_seeds_exit_0(caps
     # Two points per half-branch: the budget is reached, which the text output says on stderr
     # (one line per budget) and in its summary line; a seed that does not converge is counted,
     # not an error: the diagram exits 0.
-    code, out, err = run(capsys, "response", "--omega-range", "1.0", "1.4", "--seeds", "3", "--max-points", "2")
+    code, out, err = run(capsys, "response", "--range", "1.0", "1.4", "--seeds", "3", "--max-points", "2")
     assert code == 0
     assert err.startswith("gearpair: incomplete:") and "--max-points" in err
     assert out.strip().splitlines()[-1].startswith("incomplete:") and "did not converge (dropped)" in out
-    code, out, err = run(capsys, "response", "--omega-range", "1.0", "1.4", "--seeds", "3", "--json")
+    code, out, err = run(capsys, "response", "--range", "1.0", "1.4", "--seeds", "3", "--json")
     assert code == 0 and err == ""
 
 
 def test_response_max_period_reaches_the_paper_s_method(capsys):
     # --max-period was ignored by the analytic and pwl methods; Fig. 7(b)'s n = 2 motions need it.
-    args = ("response", "--preset", "fig7b", "--omega-range", "0.8", "0.95", "--method", "pwl", "--json")
+    args = ("response", "--preset", "fig7b", "--range", "0.8", "0.95", "--method", "pwl", "--json")
     periods = {n: {b["period"] for b in json.loads(run(capsys, *args, "--max-period", str(n))[1])["branches"]}
                for n in (1, 2)}
     assert periods == {1: {1}, 2: {1, 2}}
@@ -223,18 +223,18 @@ def test_response_max_period_reaches_the_paper_s_method(capsys):
 @pytest.mark.parametrize(
     "argv, word",
     [
-        (["--omega-range", "0.6", "0.6"], "empty"),
-        (["--omega-range", "0.6", "abc"], "--omega-range"),
+        (["--range", "0.6", "0.6"], "empty"),
+        (["--range", "0.6", "abc"], "--range"),
         (["--param", "f0", "--range", "0.1"], "--range"),
         (["--param", "speed", "--range", "0.1", "0.2"], "speed"),
         (["--param", "f0"], "range"),  # (no range for Ω takes the preset figure's; f0 has none)
-        (["--omega-range", "0.6", "0.7", "--seeds", "1"], "--seeds"),
-        (["--omega-range", "0.6", "0.7", "--seeds", "2.5"], "--seeds"),
-        (["--omega-range", "0.6", "0.7", "--max-points", "1"], "--max-points"),
-        (["--omega-range", "0.6", "0.7", "--max-branches", "0"], "--max-branches"),
-        (["--omega-range", "0.6", "0.7", "--max-period", "0", "--method", "analytic"], "--max-period"),
-        (["--omega-range", "0.6", "0.7", "--max-period", "2", "--method", "duffing", "--alpha", "1"], "--max-period"),
-        (["--omega-range", "-0.6", "0.7", "--method", "pwl"], "omega_start"),
+        (["--range", "0.6", "0.7", "--seeds", "1"], "--seeds"),
+        (["--range", "0.6", "0.7", "--seeds", "2.5"], "--seeds"),
+        (["--range", "0.6", "0.7", "--max-points", "1"], "--max-points"),
+        (["--range", "0.6", "0.7", "--max-branches", "0"], "--max-branches"),
+        (["--range", "0.6", "0.7", "--max-period", "0", "--method", "analytic"], "--max-period"),
+        (["--range", "0.6", "0.7", "--max-period", "2", "--method", "duffing", "--alpha", "1"], "--max-period"),
+        (["--range", "-0.6", "0.7", "--method", "pwl"], "omega_start"),
     ],
 )
 def test_response_bad_ranges(capsys, tmp_path, argv, word):
@@ -264,7 +264,7 @@ def test_a_response_diagram_that_finds_nothing_says_so_and_exits_1(capsys, monke
 
     monkeypatch.setattr(response, "response_diagram", nothing)
     out_file = tmp_path / "r.csv"
-    code, out, err = run(capsys, "response", "--omega-range", "0.3", "0.4", "--out", str(out_file))
+    code, out, err = run(capsys, "response", "--range", "0.3", "0.4", "--out", str(out_file))
     assert code == 1 and out == ""
     assert err.startswith("gearpair: no periodic branch found for omega in [0.3, 0.4]") and err.count("\n") == 1
     assert not out_file.exists()
@@ -295,3 +295,208 @@ def test_overwrite_replaces_a_file_only_once_the_new_one_is_complete(capsys, tmp
     code, _, err = run(capsys, "simulate", *FAST, "--out", str(target), "--overwrite")
     assert code == 0, err
     assert target.read_text().startswith("t,u,v") and sorted(p.name for p in tmp_path.iterdir()) == ["o.csv"]
+
+
+# --------------------------------------------------------------------------- issue 19
+
+
+@pytest.mark.parametrize("old, new", [
+    (["response", "--omega-range", "1.0", "1.4"], ["response", "--range", "1.0", "1.4"]),
+    (["response", "--range", "1.0", "1.4", "--sweep-points", "3"], ["response", "--range", "1.0", "1.4", "--seeds", "3"]),
+])
+def test_the_old_response_spellings_are_aliases_of_the_current_names(capsys, old, new):
+    # Kept for old scripts: each must mean exactly what its current name means.
+    small = ["--seeds", "2", "--max-branches", "1", "--json"] if "--sweep-points" not in old else ["--max-branches", "1",
+                                                                                                     "--json"]
+    a, b = run(capsys, *old, *small), run(capsys, *new, *small)
+    assert a[0] == b[0] == 0, (a[2], b[2])
+    assert json.loads(a[1])["branches"] == json.loads(b[1])["branches"]
+
+
+def test_the_keyword_sweep_points_is_an_alias_of_seeds():
+    from gearpair import preset
+    from gearpair.periodic import response_diagram
+
+    a = response_diagram(preset("fig5"), 1.0, 1.4, sweep_points=3, max_branches=1, progress=False)
+    b = response_diagram(preset("fig5"), 1.0, 1.4, seeds=3, max_branches=1, progress=False)
+    assert a.seeds == b.seeds and len(a.branches) == len(b.branches)
+    for x, y in zip(a.branches, b.branches):
+        np.testing.assert_array_equal(x.values, y.values)
+
+
+def test_basins_points_is_an_alias_of_u_points_and_v_points(capsys):
+    argv = ["basins", "--transient", "5", "--periods", "4", "--workers", "1", "--json"]
+    a = run(capsys, *argv, "--points", "3", "2")
+    b = run(capsys, *argv, "--u-points", "3", "--v-points", "2")
+    assert a[0] == b[0] == 0 and json.loads(a[1]) == json.loads(b[1])
+
+
+def test_a_config_s_poincare_phase_is_an_alias_of_phase(capsys, tmp_path):
+    docs = []
+    for key in ("poincare_phase", "phase"):
+        path = tmp_path / f"{key}.toml"
+        path.write_text(f"[model]\nzeta = 0.02\nomega = 0.6\nf0 = 0.3\n[simulate]\n{key} = 1.0\n")
+        code, out, err = run(capsys, "simulate", "--config", str(path), *FAST, "--json")
+        assert code == 0, err
+        docs.append(json.loads(out))
+    assert docs[0]["poincare"] == docs[1]["poincare"] and docs[0]["phase"] == docs[1]["phase"] == 1.0
+
+
+def test_the_default_blocks_follow_periods(capsys):
+    # The Lyapunov estimate's default blocks are min(8, periods): a short valid window runs.
+    code, out, err = run(capsys, "lyapunov", "--transient", "10", "--periods", "4", "--json")
+    assert code == 0, err
+    assert json.loads(out)["blocks"] == 4
+    code, out, err = run(capsys, "map", "--x-range", "0.5", "0.6", "--y-range", "0.2", "0.3", "--x-points", "2",
+                         "--y-points", "2", "--transient", "10", "--periods", "4", "--workers", "1")
+    assert code == 0, err
+
+
+def test_the_default_plot_periods_follow_periods(capsys, tmp_path):
+    # The default is min(8, --periods): a valid --periods is never refused for a default.
+    code, out, err = run(capsys, "simulate", "--transient", "60", "--periods", "4")
+    assert code == 0, err
+    plot = tmp_path / "p.png"
+    code, out, err = run(capsys, "simulate", "--transient", "60", "--periods", "4", "--plot", str(plot))
+    assert code == 0 and plot.exists(), err
+
+
+def test_a_speed_on_the_command_line_satisfies_a_gears_table_without_one(capsys, tmp_path):
+    gears = ("module_mm = 3\nteeth = [25, 40]\npressure_angle_deg = 20\nface_width_mm = 20\nbacklash_um = 100\n"
+             "torque_Nm = 100\ndamping_ratio = 0.05\n")
+    (tmp_path / "none.toml").write_text("[gears]\n" + gears)
+    (tmp_path / "file.toml").write_text("[gears]\n" + gears + "speed_rpm = 1500\n")
+    # The same model whichever says the speed: the file, or the command line for a file without one.
+    a = run(capsys, "simulate", "--config", str(tmp_path / "none.toml"), "--speed-rpm", "1500", *FAST, "--json")
+    b = run(capsys, "simulate", "--config", str(tmp_path / "file.toml"), *FAST, "--json")
+    assert a[0] == b[0] == 0, (a[2], b[2])
+    assert json.loads(a[1])["model"] == json.loads(b[1])["model"]
+    assert json.loads(a[1])["poincare"] == json.loads(b[1])["poincare"]
+
+
+def test_a_ctrl_c_no_loop_took_is_taken_before_anything_is_written(capsys, tmp_path, monkeypatch):
+    # A Ctrl-C that arrives when no loop checks for it (here: right after the integration) must
+    # not end in a result and exit 0: the outputs are not put in place, the status is 130.
+    import os
+    import signal
+
+    import gearpair.integrate
+
+    original = gearpair.integrate.simulate
+
+    def interrupted(*args, **kwargs):
+        result = original(*args, **kwargs)
+        os.kill(os.getpid(), signal.SIGINT)  # within stoppable(): asks for a stop
+        return result
+
+    monkeypatch.setattr(gearpair.integrate, "simulate", interrupted)
+    out_file = tmp_path / "t.csv"
+    code, out, err = run(capsys, "simulate", *FAST, "--out", str(out_file))
+    assert code == 130 and out == ""
+    assert len(err.strip().splitlines()) == 1 and "interrupted" in err and "nothing was written" in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_work_estimated_past_an_hour_is_said_before_it_starts():
+    # As an error, the warning shows it comes before any integration: the call returns at once.
+    import warnings
+
+    from gearpair import preset, simulate
+    from gearpair.execution import PERIODS_PER_SECOND, LongRunWarning
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", LongRunWarning)
+        with pytest.raises(LongRunWarning, match=r"1e\+12 forcing periods \(propagator\) are estimated at about "
+                                                 r"[0-9.]+ days, ending around"):
+            simulate(preset("fig5"), transient=10**12, periods=2, samples_per_period=0)
+    # The estimate is the periods over the documented rate: 1e12 / 2e5 per second is 57.9 days.
+    assert 10**12 / PERIODS_PER_SECOND["propagator"] / 86400 == pytest.approx(57.87, abs=0.01)
+
+
+def test_ctrl_c_during_the_first_compilation_stops_in_one_line(tmp_path):
+    # An empty numba cache: the process really compiles (a minute or more); a SIGINT a few
+    # seconds in must stop it with exit 130 and one line, not an llvmlite traceback and exit 0.
+    import os
+    import signal
+    import time
+
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "numba-cache"))
+    proc = subprocess.Popen([sys.executable, "-m", "gearpair", "simulate", "--out", str(tmp_path / "t.csv")],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, cwd=tmp_path)
+    time.sleep(3.0)  # past the imports, inside the compilation
+    assert proc.poll() is None, proc.communicate()
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert len(err.strip().splitlines()) == 1 and "compilation" in err and "Traceback" not in err, err
+    assert not (tmp_path / "t.csv").exists()
+
+
+def test_resume_refuses_a_chunk_size_the_store_does_not_have(capsys, tmp_path):
+    # --resume keeps the store's chunking: another --chunk-size would change nothing, so it is
+    # refused, and the store is left as it was.
+    import hashlib
+
+    store = tmp_path / "b.zarr"
+    argv = ["basins", "--u-points", "4", "--v-points", "4", "--transient", "10", "--periods", "4", "--workers", "1",
+            "--out", str(store)]
+    assert run(capsys, *argv, "--chunk-size", "8")[0] == 0
+
+    def digest():
+        return {str(p.relative_to(store)): hashlib.sha256(p.read_bytes()).hexdigest()
+                for p in sorted(store.rglob("*")) if p.is_file()}
+
+    before = digest()
+    code, out, err = run(capsys, *argv, "--chunk-size", "4", "--resume")
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    assert "is chunked in 2 rows, which --resume keeps: give chunk_size 8 or none" in err
+    assert digest() == before
+    assert run(capsys, *argv, "--chunk-size", "8", "--resume")[0] == 0
+
+
+def test_a_lost_dask_scheduler_is_one_line(tmp_path):
+    # distributed's client logs its reconnection attempts with their tracebacks (36 lines were
+    # seen) before the run can say that the scheduler is lost: the run must say it in one line.
+    import json as _json
+    import os
+    import time
+
+    pytest.importorskip("distributed")
+    quiet = dict(stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    info = tmp_path / "scheduler.json"
+    scheduler = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
+                                  "--port", "0", "--scheduler-file", str(info), "--no-dashboard"], **quiet)
+    worker = None
+    try:
+        deadline = time.monotonic() + 60
+        while not info.exists() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        time.sleep(0.2)
+        address = _json.loads(info.read_text())["address"]
+        worker = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address, "--no-nanny",
+                                   "--nthreads", "1", "--no-dashboard"], env=dict(os.environ), **quiet)
+        store = tmp_path / "lost.zarr"
+        # A job of minutes on one worker: the scheduler goes away long before it ends.
+        run = subprocess.Popen([sys.executable, "-m", "gearpair", "basins", "--scheduler", address, "--u-points", "100",
+                                "--v-points", "100", "--transient", "5000", "--chunk-size", "100", "--out", str(store)],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+        while not store.exists() and run.poll() is None and time.monotonic() < deadline + 60:
+            time.sleep(0.1)
+        time.sleep(2.0)
+        scheduler.kill()
+        out, err = run.communicate(timeout=180)
+        assert run.returncode == 1, err
+        assert len(err.strip().splitlines()) == 1 and "lost the Dask scheduler" in err, err
+    finally:
+        for p in (worker, scheduler):
+            if p is not None and p.poll() is None:
+                p.kill()
+                p.wait()
+
+
+def test_dop853_tolerances_change_a_dop853_run(capsys):
+    # The refusal of --rtol with the propagator is for tolerances that would change nothing;
+    # with DOP853 they are its step control (a looser one takes fewer steps).
+    tight = json.loads(run(capsys, "simulate", *FAST, "--integrator", "dop853", "--rtol", "1e-12", "--json")[1])
+    loose = json.loads(run(capsys, "simulate", *FAST, "--integrator", "dop853", "--rtol", "1e-6", "--json")[1])
+    assert loose["stats"]["steps"] < tight["stats"]["steps"]

@@ -23,7 +23,7 @@ import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
 
-__all__ = ["Progress", "progress_enabled", "in_notebook", "SerialExecutor", "ThreadExecutor", "DaskExecutor", "ClusterLost", "executor",
+__all__ = ["LongRunWarning", "announce_work", "Progress", "progress_enabled", "in_notebook", "SerialExecutor", "ThreadExecutor", "DaskExecutor", "ClusterLost", "executor",
            "default_workers", "CONNECT_TIMEOUT"]
 
 # An unreachable scheduler is reported after this many seconds.
@@ -32,6 +32,48 @@ CONNECT_TIMEOUT = 3.0
 _POLL = 1.0
 _WAIT = 0.01
 LOST_AFTER = 30.0
+
+
+# --------------------------------------------------------------------------- work estimates
+
+
+class LongRunWarning(UserWarning):
+    """A computation estimated at more than :data:`LONG_RUN` seconds, said before it starts."""
+
+
+# Forcing periods one core integrates per second (transient included), the lower end of what was
+# measured with `gearpair simulate --preset P --transient 1000000 --periods 2 --samples-per-period 0`
+# on the development machine (2 cores, shared; start-up subtracted): the propagator 7.7e5/s on fig5,
+# 2.3e5/s on fig10, 2.5e5/s on fig7a; DOP853 5.0e4/s on fig5. An estimate from these tells an hour
+# from a week, it is not a timing.
+PERIODS_PER_SECOND = {"propagator": 2e5, "dop853": 4e4}
+# Work estimated past this is said on stderr (a LongRunWarning) before it starts.
+LONG_RUN = 3600.0
+
+
+def _duration(seconds: float) -> str:
+    for unit, size in (("years", 365.25 * 86400), ("days", 86400), ("hours", 3600)):
+        if seconds >= size:
+            return f"{seconds / size:.3g} {unit}"
+    return f"{seconds / 60:.3g} minutes"
+
+
+def announce_work(what: str, periods: float, integrator: str, workers: int = 1) -> float:
+    """Estimate ``periods`` forcing periods of work on ``workers`` cores; past :data:`LONG_RUN`,
+    say the estimate and when it would end (a :class:`LongRunWarning`) before anything starts.
+
+    Returns the estimate in seconds.
+    """
+    import datetime
+    import warnings
+
+    seconds = float(periods) / (PERIODS_PER_SECOND.get(integrator, PERIODS_PER_SECOND["dop853"]) * max(1, workers))
+    if seconds > LONG_RUN:
+        end = datetime.datetime.now() + datetime.timedelta(seconds=min(seconds, 1e4 * 365.25 * 86400))
+        warnings.warn(f"{what}: {float(periods):.3g} forcing periods ({integrator}) are estimated at about "
+                      f"{_duration(seconds)}, ending around {end:%Y-%m-%d %H:%M} (Ctrl-C stops it cleanly; ask for "
+                      f"fewer periods or points to shorten it)", LongRunWarning, stacklevel=3)
+    return seconds
 
 
 def default_workers() -> int:
@@ -269,6 +311,7 @@ class DaskExecutor(SerialExecutor):
         threads = sum(self.client.nthreads().values()) or 1
         self.workers = threads
         self.in_flight = in_flight or 2 * threads
+        self._quiet = _quiet_distributed()
 
     def map_chunks(self, fn, chunks):
         """Yield ``(index, result)`` as tasks finish; at most ``in_flight`` outstanding."""
@@ -331,8 +374,30 @@ class DaskExecutor(SerialExecutor):
         return self.client.gather(self.client.map(fn, list(items), pure=False))
 
     def close(self) -> None:
-        if self._own:
-            self.client.close()
+        try:
+            if self._own:
+                self.client.close()
+        finally:
+            for logger, level in getattr(self, "_quiet", {}).items():
+                logger.setLevel(level)
+
+
+def _quiet_distributed() -> dict:
+    """Silence distributed's own logging while gearpair drives it, returning the levels to restore.
+
+    A lost scheduler makes distributed's client log its reconnection attempts with their
+    tracebacks (36 lines) before the run can say, in one line, that the scheduler is lost
+    (:class:`ClusterLost`); what those lines tell is in that one.
+    """
+    import logging
+
+    names = ["distributed"] + [n for n in logging.root.manager.loggerDict if n.startswith("distributed.")]
+    levels = {}
+    for name in names:
+        logger = logging.getLogger(name)
+        levels[logger] = logger.level
+        logger.setLevel(logging.CRITICAL + 1)
+    return levels
 
 
 class ClusterLost(RuntimeError):
@@ -350,6 +415,18 @@ def _reachable(address: str, timeout: float) -> tuple[str, int]:
 
     parts = urlsplit(address if "://" in address else f"tcp://{address}")
     if parts.scheme == "inproc":  # a scheduler in this very process (tests, notebooks)
+        # Only a listener of this process answers there; a Client made for any other inproc
+        # address fails inside distributed with a traceback from its finaliser.
+        from distributed.comm.inproc import global_manager
+
+        try:
+            listener = global_manager.get_listener_for(address.split("://", 1)[1])
+        except Exception:  # noqa: BLE001 - a malformed address is refused below, whatever distributed raised
+            listener = None
+        if listener is None:
+            raise ValueError(f"--scheduler {address!r}: an inproc:// address names a Dask scheduler running in this "
+                             f"very process (its scheduler.address, e.g. inproc://10.0.0.1/1234/1), and none is "
+                             f"listening there; from the command line give tcp://host:8786")
         return parts.hostname or "", 0
     try:
         port = parts.port

@@ -119,6 +119,11 @@ class SpurGearPair:
         raise KeyError(symbol)
 
 
+# The modules of real spur gears: 0.05 mm (watch gears) to 100 mm (mill drives); outside, a
+# number was given in the wrong unit (module_mm = 1e-12 is a module in km).
+MODULE_MM = (0.05, 100.0)
+
+
 def _inv(a: float) -> float:
     return math.tan(a) - a
 
@@ -160,15 +165,15 @@ def _refuse(quantity: str, rule: str, value) -> ValueError:
 def spur_gear_pair(*, module_mm, teeth, pressure_angle_deg, face_width_mm, torque_Nm, speed_rpm, damping_ratio,
                    backlash_um=None, backlash_circumferential_um=None, backlash_radial_um=None,
                    profile_shift=(0.0, 0.0), addendum_factor=1.0, dedendum_factor=1.25, inertia_kgm2=None,
-                   bore_mm=(0.0, 0.0), density_kg_m3=STEEL_DENSITY, mesh_stiffness_N_per_m=None,
-                   stiffness_cos_N_per_m=None, stiffness_sin_N_per_m=None, stiffness_harmonics=5,
+                   bore_mm=None, density_kg_m3=None, mesh_stiffness_N_per_m=None,
+                   stiffness_cos_N_per_m=None, stiffness_sin_N_per_m=None, stiffness_harmonics=None,
                    transmission_error_cos_um=(), transmission_error_sin_um=()) -> SpurGearPair:
     """Check a spur gear pair and reduce it to the data of eq. 1 (conventions in the module docstring).
 
     Parameters
     ----------
     module_mm : float
-        Module m in mm, > 0.
+        Module m in mm, in [0.05, 100] (MODULE_MM).
     teeth : (int, int)
         z1 (the pinion, which drives) and z2.
     pressure_angle_deg : float
@@ -180,22 +185,24 @@ def spur_gear_pair(*, module_mm, teeth, pressure_angle_deg, face_width_mm, torqu
     speed_rpm : float
         Pinion speed in rpm, > 0; the mesh frequency is z1 rpm / 60 Hz.
     damping_ratio : float
-        Mesh damping ratio ζ = c / (2 √(m k0)), >= 0.
+        Mesh damping ratio ζ = c / (2 √(m k0)), in [0, 1] (measured meshes: 0.03-0.17).
     backlash_um, backlash_circumferential_um, backlash_radial_um : float
         Exactly one: total backlash along the line of action, on the working pitch circle, or
-        as centre-distance play, in µm, > 0.
+        as centre-distance play, in µm, > 0 and below the module.
     profile_shift : (float, float), optional
         x1, x2 (default 0, 0).
     addendum_factor, dedendum_factor : float, optional
         h_a* and h_f* of the basic rack (default 1 and 1.25), h_f* >= h_a*.
     inertia_kgm2 : (float, float), optional
-        J1, J2; default: discs of the reference diameters (``bore_mm``, ``density_kg_m3``).
+        J1, J2; default: discs of the reference diameters (``bore_mm``, default no bore, and
+        ``density_kg_m3``, default steel's), which are then refused as changing nothing.
     mesh_stiffness_N_per_m : float, optional
         Mean mesh stiffness k0; default: ISO 6336-1's c_γα times the face width.
     stiffness_cos_N_per_m, stiffness_sin_N_per_m : sequence of float, optional
         Its harmonics (with ``mesh_stiffness_N_per_m``; default none, a constant stiffness).
     stiffness_harmonics : int, optional
-        Terms of the single/double-contact wave of the ISO estimate (default 5).
+        Terms of the single/double-contact wave of the ISO estimate (default 5); refused with
+        ``mesh_stiffness_N_per_m``, which replaces the estimate.
     transmission_error_cos_um, transmission_error_sin_um : sequence of float, optional
         Static transmission error harmonics in µm.
 
@@ -206,19 +213,33 @@ def spur_gear_pair(*, module_mm, teeth, pressure_angle_deg, face_width_mm, torqu
         that undercuts, interferes, has pointed tips or a contact ratio below 1, bores that
         leave no rim, stiffness harmonics without a mean stiffness.
     """
-    m = _validate.positive("module_mm", module_mm) * 1e-3
+    m = _validate.real("module_mm", module_mm, f"in [{MODULE_MM[0]:g}, {MODULE_MM[1]:g}] mm (finite)",
+                       lambda v: MODULE_MM[0] <= v <= MODULE_MM[1]) * 1e-3
     z1, z2 = _teeth(teeth)
     alpha_deg = _validate.real("pressure_angle_deg", pressure_angle_deg, "in (0, 45) degrees",
                                lambda a: 0.0 < a < 45.0)
     width = _validate.positive("face_width_mm", face_width_mm) * 1e-3
     torque = _validate.positive("torque_Nm", torque_Nm)
     rpm = _validate.positive("speed_rpm", speed_rpm)
-    zeta = _validate.nonnegative("damping_ratio", damping_ratio)
+    zeta = _validate.real("damping_ratio", damping_ratio, "in [0, 1] (a mesh is not overdamped)",
+                          lambda v: 0.0 <= v <= 1.0)
     x1, x2 = _pair("profile_shift", profile_shift, _validate.real)
     ha = _validate.positive("addendum_factor", addendum_factor)
     hf = _validate.real("dedendum_factor", dedendum_factor, f"finite and >= addendum_factor = {ha!r}",
                         lambda v: v >= ha)
-    harmonics = _validate.count("stiffness_harmonics", stiffness_harmonics, 1, 200)
+    # Data that only one way of finding a quantity reads are refused with the other way: given
+    # inertias take no bore or density, a given stiffness no number of harmonics of the estimate.
+    if inertia_kgm2 is not None and (bore_mm is not None or density_kg_m3 is not None):
+        raise ValueError(f"inertia_kgm2 is given, so bore_mm and density_kg_m3 (which estimate the inertias) would "
+                         f"change nothing: give one or the other, got "
+                         f"{'bore_mm' if bore_mm is not None else 'density_kg_m3'}")
+    if mesh_stiffness_N_per_m is not None and stiffness_harmonics is not None:
+        raise ValueError(f"stiffness_harmonics is the number of terms of ISO 6336-1's stiffness estimate, which a given "
+                         f"mesh_stiffness_N_per_m replaces (its harmonics are stiffness_cos_N_per_m, "
+                         f"stiffness_sin_N_per_m), got stiffness_harmonics = {stiffness_harmonics!r}")
+    bore_mm = (0.0, 0.0) if bore_mm is None else bore_mm
+    density_kg_m3 = STEEL_DENSITY if density_kg_m3 is None else density_kg_m3
+    harmonics = _validate.count("stiffness_harmonics", 5 if stiffness_harmonics is None else stiffness_harmonics, 1, 200)
     given = {k: v for k, v in (("backlash_um", backlash_um), ("backlash_circumferential_um", backlash_circumferential_um),
                                ("backlash_radial_um", backlash_radial_um)) if v is not None}
     if len(given) != 1:
@@ -226,6 +247,10 @@ def spur_gear_pair(*, module_mm, teeth, pressure_angle_deg, face_width_mm, torqu
                          f"backlash_radial_um must be given, got {', '.join(given) or 'none'}")
     ((backlash_key, backlash_value),) = given.items()
     backlash_value = _validate.positive(backlash_key, backlash_value) * 1e-6
+    if backlash_value > m:
+        # A play of a whole module would leave the teeth no flank to meet on.
+        raise ValueError(f"{backlash_key} must be below the module ({1e3 * m:g} mm = {1e6 * m:g} µm), "
+                         f"got {1e6 * backlash_value:g} µm")
 
     q: list[Quantity] = []
 

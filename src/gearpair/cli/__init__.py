@@ -92,6 +92,8 @@ def main(argv=None) -> int:
         from ..encoding import set_command_line
 
         apply_config(args, command_parser(parser, args.command))
+        if args.quiet and getattr(args, "progress", None):
+            raise UsageError("gearpair: --quiet prints nothing but errors and --progress draws a bar: give one")
         if args.quiet:
             from .._kernels._jit import NOTICE
 
@@ -111,7 +113,11 @@ def main(argv=None) -> int:
             warnings.simplefilter("always")
             warnings.showwarning = shown.show
             try:
-                return args.run(args)
+                status = args.run(args)
+                from ..stopping import check
+
+                check("the command had finished")  # a Ctrl-C no loop took: never exit 0 after it
+                return status
             finally:
                 from ..output import release_locks
 

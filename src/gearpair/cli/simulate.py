@@ -5,8 +5,8 @@ from __future__ import annotations
 import sys
 
 from .options import (SIMULATE_FLAGS, CommandOutputs, UsageError, add_integration_options, add_model_options,
-                      add_output_options, model_from_args, progress_from_args, start_from_args,
-                      window_from_args)
+                      add_output_options, check_tolerances_are_used, model_from_args, progress_from_args,
+                      start_from_args, window_from_args)
 
 
 def register(sub) -> None:
@@ -19,8 +19,9 @@ def register(sub) -> None:
     add_model_options(parser)
     add_integration_options(parser)
     add_output_options(parser)
-    parser.add_argument("--plot-periods", type=int, default=8,
-                        help="periods the --plot time history shows, the last ones (default 8; up to --periods)")
+    parser.add_argument("--plot-periods", type=int, default=None,
+                        help="periods the --plot time history shows, the last ones (default min(8, --periods); "
+                        "only with --plot)")
     parser.set_defaults(run=run)
 
 
@@ -41,9 +42,15 @@ def run(args) -> int:
     if max_steps is not None:
         _validate.count("--max-steps", max_steps, 1)
     window = window_from_args(args, options)
-    _validate.count("--plot-periods", args.plot_periods, 1, window.periods)
+    if args.plot_periods is not None:
+        if args.plot is None:
+            raise UsageError(f"gearpair: --plot-periods is the --plot figure's: it needs --plot FILE, got "
+                             f"--plot-periods {args.plot_periods}")
+        _validate.count("--plot-periods", args.plot_periods, 1, window.periods)
+    plot_periods = min(8, window.periods) if args.plot_periods is None else args.plot_periods
     if args.plot is not None and samples == 0:
         raise UsageError("gearpair: --plot needs --samples-per-period >= 1")
+    check_tolerances_are_used(args, model, window)
     outputs = CommandOutputs(args, files.TRAJECTORY_SUFFIXES)
     trajectory = simulate(model, u0, v0, window=window, samples_per_period=samples, max_steps=max_steps,
                           progress=progress_from_args(args))
@@ -58,7 +65,7 @@ def run(args) -> int:
     def plot(path):
         from ..plotting import plot_trajectory, save
 
-        save(plot_trajectory(trajectory, steady=steady, show_periods=args.plot_periods), path)
+        save(plot_trajectory(trajectory, steady=steady, show_periods=plot_periods), path)
 
     outputs.finish(write=lambda path: files.write_trajectory(trajectory, path), plot=plot)
     if args.json:
@@ -70,7 +77,9 @@ def run(args) -> int:
 
 def _summary(trajectory, steady, outputs) -> str:
     m = trajectory.model
-    if steady.periodic:
+    if trajectory.window.periods < 2:  # one period shows no repetition: nothing to call periodic or not
+        what = "one sampled period: too short to be classified (--periods >= 2 to tell a period)"
+    elif steady.periodic:
         what = f"period-{steady.period} motion of type {steady.type.value}"
     else:
         what = (f"not periodic to tol within {trajectory.window.periods} periods "

@@ -24,7 +24,7 @@ from .._kernels.contract import OMEGA, SUCCESS, TYPE_NONE
 from .._kernels.window import batch_kernel
 from ..encoding import NOT_PERIODIC, describe
 from ..options import WindowOptions
-from ..stopping import check, stoppable
+from ..stopping import Interrupted, check, stoppable
 from ..stores import VARIABLE_ATTRS, GridStore, as_output
 
 __all__ = ["GridJob", "ChunkSettings", "ChunkTask", "compute_chunk", "run_grid", "DEFAULT_CHUNK_POINTS"]
@@ -258,7 +258,12 @@ def _run(job, executor, output, rows, progress, label, on_chunk):
     ds, encoding = template(job, rows)
     grid_store = GridStore(output, ds, encoding, rows) if output is not None and output.store else None
     if grid_store is not None:
-        rows = grid_store.rows  # the store's chunking, whatever chunk_size says now
+        if resume and chunk_size is not None and max(1, chunk_size // n2) != grid_store.rows:
+            # The store keeps its chunking: a new chunk_size would change nothing.
+            raise ValueError(f"chunk_size {chunk_size} would chunk the grid in {max(1, chunk_size // n2)} rows, but "
+                             f"{grid_store.path} is chunked in {grid_store.rows} rows, which --resume keeps: give "
+                             f"chunk_size {grid_store.rows * n2} or none")
+        rows = grid_store.rows  # the store's chunking
         done = grid_store.done
     else:
         done = np.zeros(ds.sizes["chunk"], dtype=bool)
@@ -268,6 +273,12 @@ def _run(job, executor, output, rows, progress, label, on_chunk):
         return k * rows, min(n1, (k + 1) * rows)
 
     todo = [k for k in range(done.size) if not done[k]]
+    from ..execution import announce_work
+
+    w = job.settings.window
+    points = sum(n2 * (chunk_rows(k)[1] - chunk_rows(k)[0]) for k in todo)
+    announce_work(label or "the grid", points * (w.transient + w.periods), w.integrator,
+                  getattr(executor, "workers", 1) or 1)
     bar = Progress(n1 * n2, label, enabled=progress)
     bar.skip(sum(n2 * (chunk_rows(k)[1] - chunk_rows(k)[0]) for k in range(done.size) if done[k]))
 
@@ -279,17 +290,20 @@ def _run(job, executor, output, rows, progress, label, on_chunk):
 
     with stoppable(), bar:
         tasks = ((k, job.task(chunk_rows(k)[0] * n2, chunk_rows(k)[1] * n2)) for k in todo)
-        for k, result in executor.map_chunks(compute_chunk, tasks):
-            r0, r1 = chunk_rows(k)
-            if grid_store is not None:
-                grid_store.write(k, r0, r1, result, n2)
-            else:
-                for name, values in result.items():
-                    memory[name][r0:r1] = values.reshape((r1 - r0, n2) + values.shape[1:])
-            bar.update(n2 * (r1 - r0))
-            if on_chunk is not None:
-                on_chunk(k)
-            check(stored)
+        try:
+            for k, result in executor.map_chunks(compute_chunk, tasks):
+                r0, r1 = chunk_rows(k)
+                if grid_store is not None:
+                    grid_store.write(k, r0, r1, result, n2)
+                else:
+                    for name, values in result.items():
+                        memory[name][r0:r1] = values.reshape((r1 - r0, n2) + values.shape[1:])
+                bar.update(n2 * (r1 - r0))
+                if on_chunk is not None:
+                    on_chunk(k)
+                check(stored)
+        except Interrupted as exc:  # also a stop taken inside a chunk (the kernels' first compilation)
+            raise Interrupted(exc.signum, stored()) from None
     if grid_store is not None:
         grid_store.finish()
         return grid_store.load()

@@ -26,7 +26,7 @@ __all__ = ["parameter_map", "IntervalSection", "interval_section"]
 
 
 def parameter_map(model, x, y, *, u0: float = 0.0, v0: float = 0.0, window: WindowOptions | None = None,
-                  lyapunov: bool = True, blocks: int = 8, keep: int = 4, executor=None, store=None,
+                  lyapunov: bool = True, blocks: int | None = None, keep: int = 4, executor=None, store=None,
                   resume: bool = False, chunk_size: int | None = None, progress: bool | None = None, on_chunk=None,
                   **settings) -> ParameterMap:
     """Period, motion type and λ1 over the grid ``x`` × ``y`` of two parameters.
@@ -63,8 +63,10 @@ def parameter_map(model, x, y, *, u0: float = 0.0, v0: float = 0.0, window: Wind
             raise ValueError(f"the values of {name} must be finite, got {v[~np.isfinite(v)][0]!r}")
     keep = min(_validate.count("keep", keep, 1), window.periods)
     check_memory(xv.size * yv.size, window, kept=keep)
+    if not lyapunov and blocks is not None:
+        raise ValueError(f"blocks is the Lyapunov convergence estimate's: it needs lyapunov=True, got blocks={blocks!r}")
     blocks = check_blocks(blocks, window.periods) if lyapunov else 0
-    y0 = np.array([_validate.real("u0", u0), _validate.real("v0", v0)])
+    y0 = np.array([_validate.state("u0", u0), _validate.state("v0", v0)])
     smaps = [StroboscopicMap(with_parameter(with_parameter(model, xn, a), yn, b), window) for a in xv for b in yv]
     H = max(s.harm.shape[1] for s in smaps)
     HARM = np.zeros((len(smaps), N_HARM_ROWS, H))
@@ -141,6 +143,17 @@ class IntervalSection:
         return self.trajectory.poincare[(t >= start) & (t < stop)]
 
 
+# The loosest "returns within tol" of an interval section, in half backlashes: a return farther
+# than the half backlash itself is no return to the cycle (tol = 1e300 calls every section regular).
+MAX_REGULAR_TOL = 1.0
+
+
+def regular_tol(name: str, value) -> float:
+    """The distance of a regular return, in (0, MAX_REGULAR_TOL] half backlashes."""
+    return _validate.real(name, value, f"finite and in (0, {MAX_REGULAR_TOL:g}] (half backlashes)",
+                          lambda x: 0.0 < x <= MAX_REGULAR_TOL)
+
+
 def interval_section(model, u0: float = 0.0, v0: float = 0.0, *, window: WindowOptions | None = None,
                      period: int = 4, tol: float = 1e-2, min_run: int = 8, samples_per_period: int = 32,
                      **settings) -> IntervalSection:
@@ -157,7 +170,8 @@ def interval_section(model, u0: float = 0.0, v0: float = 0.0, *, window: WindowO
     period : int
         n of the regular motion (4 near the paper's crisis at Ω ≈ 0.2213).
     tol : float
-        A section point is regular when it returns within ``tol`` after n sections.
+        A section point is regular when it returns within ``tol`` (half backlashes, at most
+        ``MAX_REGULAR_TOL`` = 1) after n sections.
     min_run : int
         Regular runs shorter than this many sections count as irregular (a chaotic
         orbit passes near the old cycle now and then).
@@ -167,7 +181,10 @@ def interval_section(model, u0: float = 0.0, v0: float = 0.0, *, window: WindowO
     window = window_options(window, dict(periods=2000), **settings)
     period = _validate.count("period", period, 1)
     min_run = _validate.count("min_run", min_run, 1)
-    tol = _validate.positive("tol", tol)
+    tol = regular_tol("tol", tol)
+    if window.periods <= period:  # no section could return after n sections: none would be regular
+        raise ValueError(f"periods must be > period = {period} (a return after n sections needs more than n of "
+                         f"them), got {window.periods}")
     tr = simulate(model, u0, v0, window=window, samples_per_period=samples_per_period, check=True)
     P = tr.poincare
     K = P.shape[0]
