@@ -245,13 +245,13 @@ def run_grid(job: GridJob, executor=None, *, store=None, resume: bool = False, c
         raise ValueError("resume needs a store")
     output = as_output(store, (".zarr", ".nc"), resume=resume) if store is not None else None
     try:
-        return _run(job, executor, output, rows, progress, label, on_chunk)
+        return _run(job, executor, output, rows, progress, label, on_chunk, resume, chunk_size)
     finally:
         if output is not None and output is not store:  # the lock of an Output made here (a path given)
             output.release()
 
 
-def _run(job, executor, output, rows, progress, label, on_chunk):
+def _run(job, executor, output, rows, progress, label, on_chunk, resume, chunk_size):
     from ..execution import Progress
 
     n1, n2 = job.shape
