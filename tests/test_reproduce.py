@@ -190,18 +190,18 @@ def test_cli_lists_refuses_and_runs(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["f"]  # no staging folder left behind
 
 
+# A test never changes the machine: the browser is found, not installed (it is no Python
+# package, so the README's set-up cannot install it either); the skip says what to install.
+INSTALL_CHROMIUM = "apt-get install chromium (Debian; Ubuntu: snap install chromium) or put chromium on PATH"
+
+
 def _chromium():
-    """Debian's chromium, installed on first use (the test set-up of the browser test)."""
-    found = shutil.which("chromium")
-    if found or os.geteuid() != 0 or not shutil.which("apt-get"):
-        return found
-    env = dict(os.environ, DEBIAN_FRONTEND="noninteractive")
-    for attempt in (["apt-get", "install", "-y", "-q", "chromium"], ["apt-get", "update", "-q"],
-                    ["apt-get", "install", "-y", "-q", "chromium"]):
-        subprocess.run(attempt, env=env, capture_output=True)
-        if shutil.which("chromium"):
-            break
-    return shutil.which("chromium")
+    """The chromium (or google-chrome) on PATH, or None."""
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        found = shutil.which(name)
+        if found:
+            return found
+    return None
 
 
 CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
@@ -212,7 +212,7 @@ CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic
 def test_index_html_in_headless_chromium_shows_every_image(subset, tmp_path):
     browser = _chromium()
     if browser is None:
-        pytest.skip("Debian's chromium is not installed and cannot be (not root, or no apt-get)")
+        pytest.skip(f"no chromium on PATH for the page test: {INSTALL_CHROMIUM}")
     out, _ = subset
     page = (out / "index.html").as_uri()
     base = [browser, *CHROMIUM_FLAGS, f"--user-data-dir={tmp_path / 'profile'}"]
