@@ -23,9 +23,11 @@ import json, sys, time
 from gearpair import preset, simulate
 def run(req):
     model = preset(req["preset"], omega=req["omega"])
+    # Only when asked: a revision from before the propagator has no integrator= (DOP853 was its only one).
+    extra = {"integrator": req["integrator"]} if req.get("integrator") else {}
     def once():
         return simulate(model, 0.0, 0.0, transient=req["periods"] - 1, periods=1, samples_per_period=0,
-                        rtol=req["rtol"], atol=req["atol"])
+                        rtol=req["rtol"], atol=req["atol"], **extra)
     once()
     best = float("inf")
     for _ in range(req["repeat"]):

@@ -66,11 +66,15 @@ def cold_compile_seconds() -> float:
     return float(out.stdout.strip().splitlines()[-1])
 
 
-def against(rev: str, periods: int, rounds: int, processes: int = 3) -> None:
+def against(rev: str, periods: int, rounds: int, processes: int = 3, integrator: str | None = None,
+            other_integrator: str | None = None) -> None:
     """This tree's gearpair and revision ``rev``'s, timed in alternating rounds.
 
     Each version runs in ``processes`` worker processes (a process's speed can differ from
     another's by a few per cent: where the kernels land in memory), and its best time counts.
+    ``integrator`` / ``other_integrator``: the ``integrator=`` passed to this tree's / the other
+    revision's ``simulate`` (None: not passed, its default; a revision from before the
+    propagator has no such argument).
     """
     with tempfile.TemporaryDirectory() as tmp:
         other = checkout(rev, Path(tmp))
@@ -79,13 +83,15 @@ def against(rev: str, periods: int, rounds: int, processes: int = 3) -> None:
         try:
             print(f"\nthis tree against {rev}: best of {rounds} alternating rounds in {processes} processes each, "
                   f"{periods} periods a run, rtol = atol = {RTOL:g}")
+            print(f"integrator: this tree {integrator or 'default'}, {rev} {other_integrator or 'default'}")
             print(f"{'case':46s} {'this, per s':>12s} {rev[:12]:>12s} {'ratio':>7s}  same result")
             for label, (name, omega) in CASES.items():
                 best = [float("inf"), float("inf")]
                 answers = [None, None]
                 for r in range(rounds):
                     for k, w in (workers if r % 2 == 0 else workers[::-1]):
-                        answers[k] = w.time(preset=name, omega=omega, periods=periods, rtol=RTOL, atol=ATOL, repeat=3)
+                        answers[k] = w.time(preset=name, omega=omega, periods=periods, rtol=RTOL, atol=ATOL, repeat=3,
+                                            integrator=(integrator, other_integrator)[k])
                         best[k] = min(best[k], answers[k]["seconds"])
                 same = answers[0]["y_end"] == answers[1]["y_end"] and answers[0]["stats"] == answers[1]["stats"]
                 print(f"{label:46s} {periods / best[0]:12.0f} {periods / best[1]:12.0f} {best[1] / best[0]:6.3f}x  "
@@ -103,6 +109,12 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=5, help="alternating rounds (default 5)")
     parser.add_argument("--no-cold", action="store_true", help="skip the cold-compile measurement")
     parser.add_argument("--against", metavar="REV", help="also time this git revision of gearpair against this tree")
+    parser.add_argument("--integrator", choices=("propagator", "dop853"),
+                        help="with --against: this tree's integrator (default: its default, the propagator)")
+    parser.add_argument("--other-integrator", choices=("propagator", "dop853"),
+                        help="with --against: the other revision's integrator (default: not passed, its default)")
+    parser.add_argument("--only-against", action="store_true",
+                        help="with --against: skip the three-way comparison, time only the two revisions")
     args = parser.parse_args()
 
     t = time.perf_counter()
@@ -111,9 +123,11 @@ def main() -> None:
     print(f"gearpair first call in this process (import + numba cache load): {first_call:.2f} s")
     if not args.no_cold:
         print(f"gearpair cold compile (empty numba cache, fresh process):       {cold_compile_seconds():.2f} s")
-    compare(args)
+    if not (args.against and args.only_against):
+        compare(args)
     if args.against:
-        against(args.against, args.periods, args.rounds)
+        against(args.against, args.periods, args.rounds, integrator=args.integrator,
+                other_integrator=args.other_integrator)
 
 
 def setup_seconds(model, repeat: int = 20) -> tuple[float, int]:
