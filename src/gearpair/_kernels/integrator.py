@@ -5,17 +5,18 @@ then an optional partial period of length ``tail``. Steps are clipped so that ea
 ends exactly at a period boundary: the stroboscopic (Poincaré) points at ``t0 + kT`` are
 step ends, not interpolated. An accepted step (:mod:`.dop853`) is then examined in turn:
 
-1. the extrema of u inside it (zeros of u', found where :func:`_may_turn` says there may be
-   some), so that u is monotone between them and a contact shorter than the step cannot hide;
+1. the extrema of u inside it (zeros of u', scanned on the continuous extension where v or
+   u'' changes sign near the region's boundary), so that u is monotone between them and a
+   contact shorter than the step cannot hide;
 2. the first piece that ends outside the region holds the first exit, located on the order-7
    continuous extension;
-3. :func:`_to_boundary` — the step is redone to end there, and the next region is chosen from
-   the sign of u' (of u'' when grazing) by :func:`region_of`;
-4. :func:`_sample` — dense samples that fall in the part of the step taken.
+3. the step is redone to end there, and the next region is chosen from the sign of u' (of u''
+   when grazing) by :func:`region_of`;
+4. dense samples that fall in the part of the step taken.
 
-Stages 1 and 2 stay in the loop of :func:`integrate_periods`: as functions of their own they
-made the integration 10-17 % slower (measured with ``python -m benchmarks.bench_simulate
---against REV``), the others cost nothing measurable.
+The four stages are written out in the loop of :func:`integrate_periods`: as functions of
+their own they made the integration 5-17 % slower (measured with ``python -m
+benchmarks.bench_simulate --against REV --integrator dop853``).
 
 Time inside the kernel is ``t0 + e`` with ``e`` in [0, T] measured from the start of the
 current period: the forcing is T-periodic, so the argument of the cosines stays small
@@ -59,16 +60,6 @@ def region_of(u, v, acc):
 
 
 @jit
-def _enter(t, y, par, harm, dy):
-    """The region the state y at time t is in or about to enter (u'' from the free-flight
-    equation), with that region's dy/dt written into ``dy``."""
-    w, f = stiffness_and_force(t, par, harm)
-    region = region_of(y[0], y[1], f - 2.0 * par[ZETA] * y[1])
-    rhs_given(w, f, y, region, par, dy)
-    return region
-
-
-@jit
 def _boundary_gap(region, u_a, u_b):
     """Distance from the u-interval [u_a, u_b] to the boundary (or boundaries) of ``region``."""
     lo = min(u_a, u_b)
@@ -101,86 +92,6 @@ def _grow(arr, size):
     bigger = np.empty(2 * arr.shape[0], dtype=arr.dtype)
     bigger[: arr.shape[0]] = arr
     return bigger
-
-
-@jit
-def _record_crossing(cross_t, cross_b, cross_v, n_cross, t, boundary, v):
-    """Append crossing number ``n_cross`` (time, boundary ±1, velocity), growing the arrays as needed."""
-    cross_t = _grow(cross_t, n_cross)
-    cross_b = _grow(cross_b, n_cross)
-    cross_v = _grow(cross_v, n_cross)
-    cross_t[n_cross] = t
-    cross_b[n_cross] = boundary
-    cross_v[n_cross] = v
-    return cross_t, cross_b, cross_v
-
-
-# The helpers below take the integration's scratch arrays one by one: stages K, dense
-# coefficients F, ytmp, the step's end (y_new, f_new) and the trial state (y_try, f_try); in a
-# tuple they made the integration 40 % slower. The loop calls them only on the steps that need
-# them, after the scalar tests (_may_turn, _exit_target) that say so.
-
-
-@jit
-def _may_turn(region, u, v, u_new, v_new, a, a_new, h):
-    """Whether u may have an extremum inside the step: v changes sign, or u'' does while the
-    region's boundary is within a generous bound on u's excursion (then v may vanish twice)."""
-    if (v > 0.0) != (v_new > 0.0):
-        return True
-    if (a > 0.0) == (a_new > 0.0):
-        return False
-    reach = h * (abs(v) + abs(v_new)) + h * h * (abs(a) + abs(a_new))
-    return _boundary_gap(region, u, u_new) < reach
-
-
-@jit
-def _with_dense(have, t, y, y_new, f_old, f_new, h, region, par, harm, K, ytmp, F, stats):
-    """Build the continuous extension of the step just taken unless ``have`` says it exists."""
-    if not have:
-        dense(t, y, y_new, f_old, f_new, h, region, par, harm, K, ytmp, F)
-        stats[RHS_EVALS] += _DENSE_EVALS
-        stats[DENSE] += 1
-    return True
-
-
-@jit
-def _to_boundary(t, y, f_old, h_done, target, region, par, harm, K, ytmp, y_try, f_try, rtol, atol, T, stats):
-    """Redo the step over ``h_done`` to end on the boundary ``target``, into y_try, f_try.
-
-    The full 8th-order step, not the interpolant, carries the state across; one Newton
-    correction in time then puts u on the boundary to rounding. Returns the length taken and
-    whether the segment was too short to step (a zero-length segment).
-    """
-    zero = h_done <= _ZERO_SEGMENT * T
-    if zero:
-        h_done = 0.0
-        y_try[:] = y
-        f_try[:] = f_old
-    else:
-        step(t, y, f_old, h_done, region, par, harm, K, ytmp, y_try, f_try, rtol, atol)
-        stats[RHS_EVALS] += N_STAGES
-    if y_try[1] != 0.0:
-        dt = (y_try[0] - target) / y_try[1]
-        if abs(dt) < 0.5 * max(h_done, _ZERO_SEGMENT * T):
-            h_done -= dt
-            for i in range(y.shape[0]):
-                y_try[i] -= dt * f_try[i]
-    y_try[0] = target
-    return h_done, zero
-
-
-@jit
-def _sample(t_eval, i_eval, base, e, h_done, t, y, y_new, f_old, f_new, h, region, par, harm, K, ytmp, F, stats,
-            samples, have_dense):
-    """Dense samples at the requested elapsed times in the part ``h_done`` taken of the step of
-    length h that began at elapsed time ``base + e`` (forcing time t); returns the next index."""
-    while i_eval < t_eval.shape[0] and t_eval[i_eval] <= base + e + h_done:
-        have_dense = _with_dense(have_dense, t, y, y_new, f_old, f_new, h, region, par, harm, K, ytmp, F, stats)
-        theta = min(max((t_eval[i_eval] - base - e) / h, 0.0), 1.0)
-        for i in range(y.shape[0]):
-            samples[i_eval, i] = dense_component(F, y, theta, i)
-        i_eval += 1
-    return i_eval
 
 
 @jit
@@ -229,19 +140,26 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
     theta_ext = np.empty(_SCAN)
     u_ext = np.empty(_SCAN)
 
-    region = _enter(t0, y, par, harm, f_old)
+    # Copies between the state arrays go element by element: a slice assignment compiles
+    # numba's shape-mismatch error message (string formatting, seconds of a cold compile).
+    # The loop below is written out in one function, as it was before the kernel contract
+    # (786c526): with the crossing, boundary and sampling stages as functions of their own
+    # (the arrays handed to each, reference-counted at every call) the DOP853 kernel ran
+    # 5-13 % slower (python -m benchmarks.bench_simulate --against 786c526 --integrator dop853).
+    w, f = stiffness_and_force(t0, par, harm)
+    region = region_of(y[0], y[1], f - 2.0 * par[ZETA] * y[1])
+    rhs_given(w, f, y, region, par, f_old)
     stats[RHS_EVALS] += 1
     h = h0 if h0 > 0.0 else 0.01 * T
     # Last accepted step in each region (index region + 1): contact needs shorter steps than
     # free flight, so a step carried across a crossing would mostly be rejected.
     h_region = np.full(3, np.inf)
-    strobe[0, :] = y
+    for i in range(n):
+        strobe[0, i] = y[i]
     i_eval = 0
     elapsed = 0.0
     status = SUCCESS
     zero_segments = 0
-    attempted = 0  # steps tried, and accepted: counted in registers, stored in stats at the end
-    accepted = 0
 
     for period in range(n_periods + 1):
         e_end = T if period < n_periods else tail
@@ -251,11 +169,10 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
             break
         base = period * T  # elapsed time at the start of this period
         e = 0.0
-        # Extremes of u over this period, kept in registers and stored when the period ends.
-        p_min = y[0]
-        p_max = y[0]
+        u_min[period] = min(u_min[period], y[0])
+        u_max[period] = max(u_max[period], y[0])
         while e < e_end:
-            if attempted >= max_steps:
+            if stats[STEPS] + stats[REJECTED] >= max_steps:
                 status = MAX_STEPS
                 break
             last = False
@@ -266,25 +183,35 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
             if h_try < 1e-14 * T and not last:
                 status = STEP_TOO_SMALL
                 break
-            t = t0 + e
-            err = step(t, y, f_old, h_try, region, par, harm, K, ytmp, y_new, f_new, rtol, atol)
-            attempted += 1
+            err = step(t0 + e, y, f_old, h_try, region, par, harm, K, ytmp, y_new, f_new, rtol, atol)
+            stats[RHS_EVALS] += N_STAGES
             if not math.isfinite(err):
                 err = np.inf
             if err > 1.0:
+                stats[REJECTED] += 1
                 h = h_try * max(MIN_FACTOR, SAFETY * err**ERROR_EXPONENT)
                 continue
             factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR, SAFETY * err**ERROR_EXPONENT)
             if not last or factor < 1.0:
                 h = h_try * factor
-            accepted += 1
+            stats[STEPS] += 1
 
-            # 1. Extrema of u inside the step (most steps have none): v may vanish where it changes
-            # sign, or twice where u'' does; it is scanned on the continuous extension.
-            n_ext = 0
+            # 1. Extrema of u inside the step (zeros of v) cut it into pieces on which u is
+            # monotone; the first piece that ends outside the region holds the first exit.
+            # v can vanish inside the step when it changes sign, or (twice) when u'' does:
+            # then v is scanned on the continuous extension at _SCAN points.
             have_dense = False
-            if _may_turn(region, y[0], y[1], y_new[0], y_new[1], f_old[1], f_new[1], h_try):
-                dense(t, y, y_new, f_old, f_new, h_try, region, par, harm, K, ytmp, F)
+            n_ext = 0
+            v_turns = (y[1] > 0.0) != (y_new[1] > 0.0)
+            # v may also vanish twice inside the step if u'' changes sign; that matters only
+            # if u can reach the region's boundary within the step, so the scan is skipped
+            # when the boundary is farther than a generous bound on u's excursion.
+            a_turns = (f_old[1] > 0.0) != (f_new[1] > 0.0)
+            if a_turns and not v_turns:
+                reach = h_try * (abs(y[1]) + abs(y_new[1])) + h_try * h_try * (abs(f_old[1]) + abs(f_new[1]))
+                a_turns = _boundary_gap(region, y[0], y_new[0]) < reach
+            if v_turns or a_turns:
+                dense(t0 + e, y, y_new, f_old, f_new, h_try, region, par, harm, K, ytmp, F)
                 stats[RHS_EVALS] += _DENSE_EVALS
                 stats[DENSE] += 1
                 have_dense = True
@@ -299,81 +226,106 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
                         n_ext += 1
                     th_prev = th
                     v_prev = v_q
+            # 2. The first exit from the region: in the first piece between extrema that ends outside.
             theta_x = -1.0
             target = 0.0
-            n_passed = n_ext
-            # 2. The first exit from the region: in the first piece between extrema that ends outside.
-            if n_ext > 0 or _exit_target(region, y_new[0]) != 0.0:
-                lo = 0.0
-                u_lo = y[0]
-                for piece in range(n_ext + 1):
-                    hi = theta_ext[piece] if piece < n_ext else 1.0
-                    u_hi = u_ext[piece] if piece < n_ext else y_new[0]
-                    target = _exit_target(region, u_hi)
-                    if target != 0.0:
-                        if not have_dense:
-                            dense(t, y, y_new, f_old, f_new, h_try, region, par, harm, K, ytmp, F)
-                            stats[RHS_EVALS] += _DENSE_EVALS
-                            stats[DENSE] += 1
-                            have_dense = True
-                        theta_x = dense_root(F, y, 0, target, lo, hi, u_lo - target, u_hi - target)
-                        n_passed = piece
-                        break
-                    lo = hi
-                    u_lo = u_hi
+            n_passed = n_ext  # extrema of u before the exit (all of them if there is none)
+            lo = 0.0
+            u_lo = y[0]
+            for piece in range(n_ext + 1):
+                hi = theta_ext[piece] if piece < n_ext else 1.0
+                u_hi = u_ext[piece] if piece < n_ext else y_new[0]
+                target = _exit_target(region, u_hi)
+                if target != 0.0:
+                    if not have_dense:
+                        dense(t0 + e, y, y_new, f_old, f_new, h_try, region, par, harm, K, ytmp, F)
+                        stats[RHS_EVALS] += _DENSE_EVALS
+                        stats[DENSE] += 1
+                        have_dense = True
+                    theta_x = dense_root(F, y, 0, target, lo, hi, u_lo - target, u_hi - target)
+                    n_passed = piece
+                    break
+                lo = hi
+                u_lo = u_hi
             for q in range(n_passed):
-                p_min = min(p_min, u_ext[q])
-                p_max = max(p_max, u_ext[q])
+                u_min[period] = min(u_min[period], u_ext[q])
+                u_max[period] = max(u_max[period], u_ext[q])
 
-            # 3. A step that leaves the region is redone to end on the boundary.
+            # 3. A step that leaves the region is redone to end on the boundary: the full
+            # 8th-order step, not the interpolant, carries the state across. One Newton
+            # correction in time then puts u on the boundary to rounding.
             h_done = h_try
             if target != 0.0:
-                h_done, zero = _to_boundary(t, y, f_old, theta_x * h_try, target, region, par, harm, K, ytmp, y_try,
-                                            f_try, rtol, atol, T, stats)
-                if zero:
+                h_done = theta_x * h_try
+                if h_done > _ZERO_SEGMENT * T:
+                    step(t0 + e, y, f_old, h_done, region, par, harm, K, ytmp, y_try, f_try, rtol, atol)
+                    stats[RHS_EVALS] += N_STAGES
+                    zero_segments = 0
+                else:
+                    h_done = 0.0
+                    for i in range(n):
+                        y_try[i] = y[i]
+                        f_try[i] = f_old[i]
                     zero_segments += 1
                     if zero_segments > _MAX_ZERO_SEGMENTS:
                         status = CHATTERING
                         break
-                else:
-                    zero_segments = 0
+                if y_try[1] != 0.0:
+                    dt = (y_try[0] - target) / y_try[1]
+                    if abs(dt) < 0.5 * max(h_done, _ZERO_SEGMENT * T):
+                        h_done -= dt
+                        for i in range(n):
+                            y_try[i] -= dt * f_try[i]
+                y_try[0] = target
                 last = False
             else:
                 h_region[region + 1] = h_try
 
             # 4. Dense samples in the part of the step taken.
-            if i_eval < t_eval.shape[0] and t_eval[i_eval] <= base + e + h_done:
-                i_eval = _sample(t_eval, i_eval, base, e, h_done, t, y, y_new, f_old, f_new, h_try, region, par, harm,
-                                 K, ytmp, F, stats, samples, have_dense)
+            while i_eval < t_eval.shape[0] and t_eval[i_eval] <= base + e + h_done:
+                if not have_dense:
+                    dense(t0 + e, y, y_new, f_old, f_new, h_try, region, par, harm, K, ytmp, F)
+                    stats[RHS_EVALS] += _DENSE_EVALS
+                    stats[DENSE] += 1
+                    have_dense = True
+                theta = min(max((t_eval[i_eval] - base - e) / h_try, 0.0), 1.0)
+                for i in range(n):
+                    samples[i_eval, i] = dense_component(F, y, theta, i)
+                i_eval += 1
 
             if target != 0.0:
                 e += h_done
-                y[:] = y_try
-                region = _enter(t0 + e, y, par, harm, f_old)
+                for i in range(n):
+                    y[i] = y_try[i]
+                w, f = stiffness_and_force(t0 + e, par, harm)
+                region = region_of(y[0], y[1], f - 2.0 * par[ZETA] * y[1])
                 h = min(h, h_region[region + 1])
+                rhs_given(w, f, y, region, par, f_old)
                 stats[RHS_EVALS] += 1
                 stats[CROSSINGS] += 1
-                cross_t, cross_b, cross_v = _record_crossing(cross_t, cross_b, cross_v, n_cross, base + e, target, y[1])
+                cross_t = _grow(cross_t, n_cross)
+                cross_b = _grow(cross_b, n_cross)
+                cross_v = _grow(cross_v, n_cross)
+                cross_t[n_cross] = base + e
+                cross_b[n_cross] = target
+                cross_v[n_cross] = y[1]
                 n_cross += 1
             else:
                 e = e_end if last else e + h_try
-                y[:] = y_new
-                f_old[:] = f_new
-            p_min = min(p_min, y[0])
-            p_max = max(p_max, y[0])
+                for i in range(n):
+                    y[i] = y_new[i]
+                    f_old[i] = f_new[i]
+            u_min[period] = min(u_min[period], y[0])
+            u_max[period] = max(u_max[period], y[0])
             elapsed = base + e
             if not math.isfinite(y[0]) or not math.isfinite(y[1]):
                 status = NOT_FINITE
                 break
-        u_min[period] = p_min
-        u_max[period] = p_max
         if status != SUCCESS:
             break
         if period < n_periods:
-            strobe[period + 1, :] = y
-    stats[STEPS] += accepted
-    stats[REJECTED] += attempted - accepted
-    stats[RHS_EVALS] += N_STAGES * attempted
+            for i in range(n):
+                strobe[period + 1, i] = y[i]
     if status != SUCCESS:
         strobe = strobe[: period + 1]
         u_min = u_min[: period + 1]
@@ -381,7 +333,8 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
     else:
         # Samples at the final time itself, which rounding can leave past the last step.
         while i_eval < t_eval.shape[0] and t_eval[i_eval] <= elapsed * (1.0 + 1e-12) + 1e-12:
-            samples[i_eval, :] = y
+            for i in range(n):
+                samples[i_eval, i] = y[i]
             i_eval += 1
     return (status, y, strobe, u_min, u_max, samples, cross_t[:n_cross].copy(),
             cross_b[:n_cross].copy(), cross_v[:n_cross].copy(), stats, h, elapsed)
