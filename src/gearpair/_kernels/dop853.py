@@ -118,7 +118,8 @@ def step(t, y, f_old, h, region, par, harm, K, ytmp, y_new, f_new, rtol, atol):
     n = y.shape[0]
     if n == 2:
         return _step_uv(t, y, f_old, h, region, par, harm, K, y_new, f_new, rtol, atol)
-    K[0, :] = f_old
+    for i in range(n):  # element by element: no shape check (see integrator.py)
+        K[0, i] = f_old[i]
     c0 = math.cos(par[OMEGA] * t)
     s0 = math.sin(par[OMEGA] * t)
     for s in range(1, N_STAGES + 1):
@@ -130,8 +131,9 @@ def step(t, y, f_old, h, region, par, harm, K, ytmp, y_new, f_new, rtol, atol):
             ytmp[i] = y[i] + h * acc
         w, f = _stage_forcing(t, h, s, c0, s0, par, harm)
         rhs_given(w, f, ytmp, region, par, K[s])
-    y_new[:] = ytmp
-    f_new[:] = K[N_STAGES]
+    for i in range(n):
+        y_new[i] = ytmp[i]
+        f_new[i] = K[N_STAGES, i]
     return _error_norm(y, y_new, K, h, rtol, atol)
 
 

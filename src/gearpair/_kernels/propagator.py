@@ -465,6 +465,9 @@ _TK = 4
 _ZEROS = 5
 _WORK = 6
 _STATE = 7  # u, v, Φ00, Φ01, Φ10, Φ11 (at a crossing or a sample)
+# The rows _root is called on, as run-time integers: the literals _X and _D would compile it twice.
+_ROW_X = np.int64(_X)
+_ROW_D = np.int64(_D)
 _PHI = 8  # C: Φ of the panel-start representation, row-major
 _BOUND_A = 9
 _BOUND_B = 10
@@ -613,7 +616,7 @@ def _monotone_zero(S, nd, lo, hi, count):
     d_lo = value(S, _D, nd, lo, _TK)
     d_hi = value(S, _D, nd, hi, _TK)
     if d_lo != 0.0 and (d_hi == 0.0 or (d_lo > 0.0) != (d_hi > 0.0)) and count < _MAX_TURNS:
-        S[_ZEROS, count] = _root(S, _D, nd, lo, hi, d_lo, d_hi, 0.0, _TURN_ACCEPT)
+        S[_ZEROS, count] = _root(S, _ROW_D, nd, lo, hi, d_lo, d_hi, 0.0, _TURN_ACCEPT)
         count += 1
     return count
 
@@ -703,7 +706,7 @@ def _scan(tab, kr, j, nd, r, cx, cv, xi_lo, x_lo, xi_end, crossed, p_min, p_max,
             target = 0.0
         if target != 0.0:
             shift = target - r
-            xi_c = _root(S, _X, nd, lo, hi, f_lo - shift, f_hi - shift, shift, _CROSS_ACCEPT)
+            xi_c = _root(S, _ROW_X, nd, lo, hi, f_lo - shift, f_hi - shift, shift, _CROSS_ACCEPT)
             return xi_c, target, f_hi, p_min, p_max
         if q < n_turn:
             p_min = min(p_min, f_hi + r)
@@ -807,7 +810,11 @@ def _reorthonormalize(S, logs, k):
 def _grown(cross, n_used, n_needed):
     """``cross`` (its first n_used rows kept) in an array of at least n_needed rows."""
     bigger = np.empty((max(2 * cross.shape[0], n_needed), 3))
-    bigger[:n_used] = cross[:n_used]
+    # Element by element: a slice assignment compiles numba's shape-mismatch error message
+    # (its string formatting: several seconds of a cold compile) for a copy that cannot fail.
+    for i in range(n_used):
+        for k in range(3):
+            bigger[i, k] = cross[i, k]
     return bigger
 
 
@@ -846,7 +853,9 @@ def propagate_tables(y0, t0, n_periods, tail, par, harm, tab, degree, max_steps,
     # ns a panel), and are moved to ``cross`` at the period's end.
     buf = np.empty((_MAX_CROSSINGS_PER_PANEL * n_panels + 64, 3))
     cross = np.empty((64, 3))
-    n_cross = 0
+    # np.int64: a literal 0 here would compile a second, literal-typed copy of each function
+    # it is handed to (_grown, _samples) while numba types the loop.
+    n_cross = np.int64(0)
     n_buf = 0
     stats = np.zeros(N_COUNTERS, dtype=np.int64)
     S = np.zeros((N_SCRATCH, N_COEF))
@@ -864,9 +873,10 @@ def propagate_tables(y0, t0, n_periods, tail, par, harm, tab, degree, max_steps,
     r = region_of(y0[0], y0[1], f_start - 2.0 * zeta * y0[1])
     cx = y0[0] - r
     cv = y0[1]
-    strobe[0, :] = y0
+    for i in range(n):
+        strobe[0, i] = y0[i]
     status = SUCCESS
-    i_eval = 0
+    i_eval = np.int64(0)
     n_eval = t_eval.shape[0]
     elapsed = 0.0
     zero_segments = 0
@@ -1105,7 +1115,8 @@ def propagate_tables(y0, t0, n_periods, tail, par, harm, tab, degree, max_steps,
             u_min = u_min[:n_periods]
             u_max = u_max[:n_periods]
         while i_eval < n_eval and t_eval[i_eval] <= elapsed * (1.0 + 1e-12) + 1e-12:
-            samples[i_eval, :] = y
+            for i in range(n):
+                samples[i_eval, i] = y[i]
             i_eval += 1
     return (status, y, strobe, u_min, u_max, samples, cross[:n_cross, 0].copy(), cross[:n_cross, 1].copy(),
             cross[:n_cross, 2].copy(), stats, h, elapsed)
