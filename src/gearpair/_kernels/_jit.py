@@ -61,47 +61,119 @@ def refresh_stale_cache(*dispatchers) -> None:
             pass
 
 
-# Whether the one-time compile notice may be printed (the command line's --quiet turns it off).
+# Whether the compile notice may be printed (the command line's --quiet turns it off).
 NOTICE = [True]
 _NOTICE_AFTER = 1.0  # s: loading a kernel from the on-disk cache takes well under this
+_HEARTBEAT = 10.0  # s between progress lines on a pipe or in a notebook
 
 
 class _CompileNotice:
-    """numba's compile events (nested: a kernel compiles its callees inside its own compile):
-    when the outermost compilation of a process has run for a second, say once on stderr that
-    the one-off compilation is running, so a first run's silence is explained. Only where a
-    person watches (a terminal or a notebook), as progress bars are; never when piped."""
+    """numba's compile events (nested: a kernel compiles its callees inside its own compile),
+    told on stderr so that a first run is never silent for more than a few seconds.
+
+    When compilation has run for ``_NOTICE_AFTER``: one line naming the kernel compiled; then,
+    on a terminal, that line updated every second with the elapsed time and the function being
+    compiled; on a pipe or in a notebook (where a carriage return does not update a line), a
+    line every ``_HEARTBEAT`` seconds; and when the kernel is compiled, one line with what was
+    compiled and the time it took (a command that compiles several kernels in turn says so
+    for each that takes longer than ``_NOTICE_AFTER``).
+    """
 
     def __init__(self):
+        import threading
+
+        self.lock = threading.Lock()
         self.depth = 0
-        self.timer = None
+        self.started = None  # perf_counter of the start of the current outermost compilation
+        self.kernels = []  # its outermost function
+        self.functions = 0  # functions (specializations) compiled in it
+        self.current = ""
         self.said = False
+        self.thread = None
 
     def on_start(self, event):
-        self.depth += 1
-        if self.depth == 1 and not self.said and NOTICE[0]:
-            import threading
+        import time
 
-            self.timer = threading.Timer(_NOTICE_AFTER, self.say)
-            self.timer.daemon = True
-            self.timer.start()
+        with self.lock:
+            self.depth += 1
+            self.functions += 1
+            name = _name(event)
+            self.current = name
+            if self.depth == 1:
+                self.started = time.perf_counter()
+                self.kernels = [name]
+            if self.thread is None and NOTICE[0]:
+                import threading
+
+                self.thread = threading.Thread(target=self._watch, daemon=True, name="gearpair-compile-notice")
+                self.thread.start()
 
     def on_end(self, event):
-        self.depth = max(0, self.depth - 1)
-        if self.depth == 0 and self.timer is not None:
-            self.timer.cancel()
-            self.timer = None
+        import time
 
-    def say(self):
+        with self.lock:
+            self.depth = max(0, self.depth - 1)
+            if self.depth == 0:
+                if self.said and NOTICE[0]:
+                    self._print(f"gearpair: compiled {_listed(self.kernels)} ({self.functions} functions) in "
+                                f"{time.perf_counter() - self.started:.1f} s; cached for later runs",
+                                _on_terminal(), True)
+                self.started, self.kernels, self.functions, self.said = None, [], 0, False
+
+    def _watch(self):
+        """The notice's own thread: wakes every 0.25 s while a compilation lasts."""
+        import time
+
+        terminal = _on_terminal()
+        next_line = None
+        while True:
+            time.sleep(0.25)
+            with self.lock:
+                if self.started is None:  # done (and said so, if it had said anything)
+                    self.thread = None
+                    return
+                now = time.perf_counter()
+                elapsed = now - self.started
+                if not NOTICE[0] or elapsed < _NOTICE_AFTER:
+                    continue
+                if not self.said:
+                    self.said = True
+                    self._print(f"gearpair: compiling {_listed(self.kernels)} with numba, once per machine "
+                                "(up to a few minutes; cached after)", terminal, not terminal)
+                    next_line = now + (1.0 if terminal else _HEARTBEAT)
+                elif now >= next_line:
+                    self._print(f"gearpair: compiling {_listed(self.kernels)} with numba: {elapsed:.0f} s, "
+                                f"{self.functions} functions so far (now {self.current})", terminal, not terminal)
+                    next_line = now + (1.0 if terminal else _HEARTBEAT)
+
+    @staticmethod
+    def _print(text, terminal, end_line):
         import sys
 
-        ipython = sys.modules.get("IPython")
-        shell = ipython.get_ipython() if ipython is not None and hasattr(ipython, "get_ipython") else None
-        watched = getattr(shell, "kernel", None) is not None or (hasattr(sys.stderr, "isatty") and sys.stderr.isatty())
-        if self.depth and NOTICE[0] and not self.said and watched:
-            self.said = True
-            print("gearpair: compiling the numba kernels, once per machine (up to a few minutes; cached after)...",
-                  file=sys.stderr, flush=True)
+        if terminal:  # one line, rewritten in place
+            sys.stderr.write("\r\x1b[K" + text + ("\n" if end_line else ""))
+        else:
+            sys.stderr.write(text + "\n")
+        sys.stderr.flush()
+
+
+def _name(event):
+    func = getattr(event.data.get("dispatcher"), "py_func", None)
+    return getattr(func, "__name__", "?")
+
+
+def _listed(names):
+    return ", ".join(names[:3]) + (f" and {len(names) - 3} more" if len(names) > 3 else "")
+
+
+def _on_terminal():
+    """Whether stderr is a terminal (a notebook's is not: it gets whole lines)."""
+    import sys
+
+    try:
+        return sys.stderr.isatty()
+    except (AttributeError, ValueError):
+        return False
 
 
 def _install_notice():
