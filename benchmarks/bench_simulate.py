@@ -93,7 +93,9 @@ def against(rev: str, periods: int, rounds: int, processes: int = 3, integrator:
                         answers[k] = w.time(preset=name, omega=omega, periods=periods, rtol=RTOL, atol=ATOL, repeat=3,
                                             integrator=(integrator, other_integrator)[k])
                         best[k] = min(best[k], answers[k]["seconds"])
-                same = answers[0]["y_end"] == answers[1]["y_end"] and answers[0]["stats"] == answers[1]["stats"]
+                # The counters both revisions have (a later one may count more things).
+                a, b = answers[0]["stats"], answers[1]["stats"]
+                same = answers[0]["y_end"] == answers[1]["y_end"] and all(a[k] == b[k] for k in a.keys() & b.keys())
                 print(f"{label:46s} {periods / best[0]:12.0f} {periods / best[1]:12.0f} {best[1] / best[0]:6.3f}x  "
                       f"{'bitwise' if same else 'DIFFERENT'}")
         finally:
