@@ -78,9 +78,17 @@ def against(rev: str, periods: int, rounds: int, processes: int = 3, integrator:
     """
     with tempfile.TemporaryDirectory() as tmp:
         other = checkout(rev, Path(tmp))
-        workers = [(k, Worker(src, label)) for k, (src, label) in enumerate(((ROOT / "src", "this tree"), (other, rev)))
-                   for _ in range(processes)]
+        workers = []
         try:
+            # One at a time, each answering a first short run before the next starts: the first
+            # of a version compiles its kernels (a cold cache for the other revision), the
+            # others load them from its cache instead of all compiling at once.
+            for k, (src, label) in enumerate(((ROOT / "src", "this tree"), (other, rev))):
+                for _ in range(processes):
+                    workers.append((k, Worker(src, label)))
+                    for name, omega in CASES.values():
+                        workers[-1][1].time(preset=name, omega=omega, periods=2, rtol=RTOL, atol=ATOL, repeat=1,
+                                            integrator=(integrator, other_integrator)[k])
             print(f"\nthis tree against {rev}: best of {rounds} alternating rounds in {processes} processes each, "
                   f"{periods} periods a run, rtol = atol = {RTOL:g}")
             print(f"integrator: this tree {integrator or 'default'}, {rev} {other_integrator or 'default'}")

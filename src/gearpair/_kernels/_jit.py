@@ -61,8 +61,9 @@ def refresh_stale_cache(*dispatchers) -> None:
             pass
 
 
-# Whether the compile notice may be printed (the command line's --quiet turns it off).
-NOTICE = [True]
+# Whether the compile notice may be printed (the command line's --quiet turns it off, and so
+# does GEARPAIR_COMPILE_NOTICE=0 in the environment, e.g. for a test suite comparing stderr).
+NOTICE = [__import__("os").environ.get("GEARPAIR_COMPILE_NOTICE", "1") != "0"]
 _NOTICE_AFTER = 1.0  # s: loading a kernel from the on-disk cache takes well under this
 _HEARTBEAT = 10.0  # s between progress lines on a pipe or in a notebook
 
