@@ -13,6 +13,7 @@ Run from the repository's root (the default commands are the README's first one 
     python -m benchmarks.compile_profile                       # both default commands
     python -m benchmarks.compile_profile -- simulate --preset fig5
     python -m benchmarks.compile_profile --warm -- simulate --preset fig5   # cache filled first
+    python -m benchmarks.compile_profile --src /tmp/old/src                  # another revision
 
 Timings on this 2-core machine depend on its load: compare commands measured in one run.
 """
@@ -68,13 +69,14 @@ with open(sys.argv[1], "w") as fh:
 """
 
 
-def profile(command: list[str], warm: bool = False) -> dict:
+def profile(command: list[str], warm: bool = False, src: Path = ROOT / "src") -> dict:
     """The compile events of ``gearpair COMMAND`` run once in a fresh process with an empty cache
-    (``warm``: run twice, the second one measured, so the cache is filled)."""
+    (``warm``: run twice, the second one measured, so the cache is filled); gearpair imported
+    from ``src``."""
     with tempfile.TemporaryDirectory() as tmp:
         argv = [a.replace("{tmp}", tmp) for a in command]
         env = dict(os.environ, NUMBA_CACHE_DIR=os.path.join(tmp, "numba-cache"),
-                   PYTHONPATH=str(ROOT / "src") + os.pathsep + os.environ.get("PYTHONPATH", ""))
+                   PYTHONPATH=str(src) + os.pathsep + os.environ.get("PYTHONPATH", ""))
         out = os.path.join(tmp, "events.json")
         for _ in range(2 if warm else 1):
             t = time.perf_counter()
@@ -130,11 +132,14 @@ def main() -> None:
     parser.add_argument("--warm", action="store_true", help="measure a second run (cache filled by the first)")
     parser.add_argument("command", nargs="*", help="a gearpair command line (after --); default: the README's "
                         "first command and simulate --preset fig5")
+    parser.add_argument("--src", type=Path, default=ROOT / "src",
+                        help="the folder holding the gearpair package to profile (default: this tree's src; "
+                             "another revision's: git archive REV src | tar -x -C DIR, then DIR/src)")
     args = parser.parse_args()
     commands = [args.command] if args.command else [list(c) for c in DEFAULT_COMMANDS]
     print(f"load average {os.getloadavg()[0]:.2f} (2 cores: above ~1.5 the times below are inflated)")
     for command in commands:
-        report(command, profile(command, args.warm), args.top)
+        report(command, profile(command, args.warm, args.src), args.top)
 
 
 if __name__ == "__main__":

@@ -11,8 +11,9 @@ from types import SimpleNamespace
 from gearpair._kernels import _jit
 
 
-def _event(name):
-    return SimpleNamespace(data={"dispatcher": SimpleNamespace(py_func=SimpleNamespace(__name__=name))})
+def _event(name, module="gearpair._kernels.propagator"):
+    func = SimpleNamespace(__name__=name, __module__=module)
+    return SimpleNamespace(data={"dispatcher": SimpleNamespace(py_func=func)})
 
 
 def test_notice_names_the_kernel_beats_and_says_when_done(capsys, monkeypatch):
@@ -21,13 +22,13 @@ def test_notice_names_the_kernel_beats_and_says_when_done(capsys, monkeypatch):
     monkeypatch.setattr(_jit, "_HEARTBEAT", 0.3)
     notice = _jit._CompileNotice()
     notice.on_start(_event("propagate_tables"))
-    notice.on_start(_event("_scan"))  # a callee, compiled inside its caller's compilation
+    notice.on_start(_event("impl", "numba.np.arrayobj"))  # a callee (numba's own: not named), compiled inside its caller's compilation
     time.sleep(1.2)
-    notice.on_end(_event("_scan"))
+    notice.on_end(_event("impl", "numba.np.arrayobj"))
     notice.on_end(_event("propagate_tables"))
     lines = capsys.readouterr().err.splitlines()  # stderr is not a terminal here: whole lines
     assert lines[0].startswith("gearpair: compiling propagate_tables with numba, once per machine"), lines
-    assert any("2 functions so far (now _scan)" in line for line in lines[1:-1]), lines
+    assert any("2 functions so far (now propagate_tables)" in line for line in lines[1:-1]), lines
     assert lines[-1].startswith("gearpair: compiled propagate_tables (2 functions) in 1."), lines
 
 

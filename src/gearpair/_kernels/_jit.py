@@ -99,7 +99,8 @@ class _CompileNotice:
             self.depth += 1
             self.functions += 1
             name = _name(event)
-            self.current = name
+            if _is_ours(event):  # numba's own helpers (impl, ...) would say nothing
+                self.current = name
             if self.depth == 1:
                 self.started = time.perf_counter()
                 self.kernels = [name]
@@ -161,6 +162,11 @@ class _CompileNotice:
 def _name(event):
     func = getattr(event.data.get("dispatcher"), "py_func", None)
     return getattr(func, "__name__", "?")
+
+
+def _is_ours(event):
+    func = getattr(event.data.get("dispatcher"), "py_func", None)
+    return getattr(func, "__module__", "").startswith("gearpair")
 
 
 def _listed(names):

@@ -465,9 +465,8 @@ _TK = 4
 _ZEROS = 5
 _WORK = 6
 _STATE = 7  # u, v, Φ00, Φ01, Φ10, Φ11 (at a crossing or a sample)
-# The rows _root is called on, as run-time integers: the literals _X and _D would compile it twice.
-_ROW_X = np.int64(_X)
-_ROW_D = np.int64(_D)
+# _root is called on rows _X and _D as literals, so compiled twice, on purpose: with the row a
+# run-time integer the Fig. 10 chaotic case ran 0.67x as fast (bench_simulate --against).
 _PHI = 8  # C: Φ of the panel-start representation, row-major
 _BOUND_A = 9
 _BOUND_B = 10
@@ -616,7 +615,7 @@ def _monotone_zero(S, nd, lo, hi, count):
     d_lo = value(S, _D, nd, lo, _TK)
     d_hi = value(S, _D, nd, hi, _TK)
     if d_lo != 0.0 and (d_hi == 0.0 or (d_lo > 0.0) != (d_hi > 0.0)) and count < _MAX_TURNS:
-        S[_ZEROS, count] = _root(S, _ROW_D, nd, lo, hi, d_lo, d_hi, 0.0, _TURN_ACCEPT)
+        S[_ZEROS, count] = _root(S, _D, nd, lo, hi, d_lo, d_hi, 0.0, _TURN_ACCEPT)
         count += 1
     return count
 
@@ -706,7 +705,7 @@ def _scan(tab, kr, j, nd, r, cx, cv, xi_lo, x_lo, xi_end, crossed, p_min, p_max,
             target = 0.0
         if target != 0.0:
             shift = target - r
-            xi_c = _root(S, _ROW_X, nd, lo, hi, f_lo - shift, f_hi - shift, shift, _CROSS_ACCEPT)
+            xi_c = _root(S, _X, nd, lo, hi, f_lo - shift, f_hi - shift, shift, _CROSS_ACCEPT)
             return xi_c, target, f_hi, p_min, p_max
         if q < n_turn:
             p_min = min(p_min, f_hi + r)
