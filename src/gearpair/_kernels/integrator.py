@@ -14,9 +14,12 @@ step ends, not interpolated. An accepted step (:mod:`.dop853`) is then examined 
    when grazing) by :func:`region_of`;
 4. dense samples that fall in the part of the step taken.
 
-The four stages are written out in the loop of :func:`integrate_periods`: as functions of
-their own they made the integration 5-17 % slower (measured with ``python -m
-benchmarks.bench_simulate --against REV --integrator dop853``).
+The four stages are written out in the loop of :func:`integrate_periods`, as in 786c526
+(before the kernel contract): as functions of their own, the stages 1 and 2 made the
+integration 10-17 % slower when first measured, and the four of them 4 % and 13 % (Figs. 10
+and 5) in one run against 786c526 on a loaded machine (``python -m benchmarks.bench_simulate
+--against 786c526 --integrator dop853``); written out, four runs gave 0.95-1.04x 786c526's
+speed, bitwise its results.
 
 Time inside the kernel is ``t0 + e`` with ``e`` in [0, T] measured from the start of the
 current period: the forcing is T-periodic, so the argument of the cosines stays small
@@ -143,9 +146,7 @@ def integrate_periods(y0, t0, n_periods, tail, par, harm, rtol, atol, max_steps,
     # Copies between the state arrays go element by element: a slice assignment compiles
     # numba's shape-mismatch error message (string formatting, seconds of a cold compile).
     # The loop below is written out in one function, as it was before the kernel contract
-    # (786c526): with the crossing, boundary and sampling stages as functions of their own
-    # (the arrays handed to each, reference-counted at every call) the DOP853 kernel ran
-    # 5-13 % slower (python -m benchmarks.bench_simulate --against 786c526 --integrator dop853).
+    # (786c526): no arrays handed to helpers, reference-counted at every call (see the top).
     w, f = stiffness_and_force(t0, par, harm)
     region = region_of(y[0], y[1], f - 2.0 * par[ZETA] * y[1])
     rhs_given(w, f, y, region, par, f_old)

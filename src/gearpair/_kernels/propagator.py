@@ -466,7 +466,8 @@ _ZEROS = 5
 _WORK = 6
 _STATE = 7  # u, v, Φ00, Φ01, Φ10, Φ11 (at a crossing or a sample)
 # _root is called on rows _X and _D as literals, so compiled twice, on purpose: with the row a
-# run-time integer the Fig. 10 chaotic case ran 0.67x as fast (bench_simulate --against).
+# run-time integer the Fig. 10 chaotic case ran 0.67x as fast in one run on a loaded machine
+# (bench_simulate --against; not repeated), so the literal rows were kept.
 _PHI = 8  # C: Φ of the panel-start representation, row-major
 _BOUND_A = 9
 _BOUND_B = 10
