@@ -425,7 +425,7 @@ def test_a_stale_lock_is_taken_over_and_said(tmp_path, capsys):
     lock.write_text(json.dumps({"host": socket.gethostname(), "pid": gone.pid, "started": "2026-01-01T00:00:00Z"}))
     (tmp_path / ".run.0123abcd.partial.csv").write_text("t,u")  # its temporary, named as gearpair names them
     (tmp_path / ".run.notours.partial.csv").write_text("kept")  # not a name gearpair gives
-    argv = ["simulate", "--u0", "1.5", "--transient", "20", "--periods", "4", "--plot-periods", "4",
+    argv = ["simulate", "--u0", "1.5", "--transient", "20", "--periods", "4",
             "--out", str(target)]
     assert main(argv) == 0
     err = capsys.readouterr().err
