@@ -174,6 +174,80 @@ def test_an_existing_folder_is_refused_unless_it_is_an_earlier_reproduction_and_
     assert (out / "fig4a.png").is_file()
 
 
+def _earlier_reproduction(folder, listed, others=()):
+    """A folder as an earlier run leaves it: its marker listing ``listed``, those files, and
+    ``others`` (files a user put there)."""
+    from gearpair.reproduce.report import MARKER
+
+    folder.mkdir()
+    (folder / MARKER).write_text(json.dumps({"written_by": "gearpair reproduce", "files": list(listed)}))
+    for name in (*listed, *others):
+        (folder / name).write_text(name)
+    return folder
+
+
+def _state(folder):
+    return {p.name: p.read_bytes() for p in sorted(folder.iterdir())}
+
+
+def test_overwrite_replaces_only_what_a_reproduction_wrote(tmp_path, capsys):
+    from gearpair.cli import main
+    from gearpair.reproduce.report import MARKER
+
+    # A user's file in the folder refuses the overwrite, naming it; nothing is deleted, at the
+    # command line (one line, status 2) as in the library -- also beside a bare (unlisting) marker.
+    mixed = _earlier_reproduction(tmp_path / "rep", ["fig5b.png", "checks.json"], ["thesis.tex"])
+    bare = tmp_path / "bare"
+    bare.mkdir()
+    (bare / MARKER).write_text("")
+    (bare / "thesis.tex").write_text("notes")
+    for folder in (mixed, bare):
+        before = _state(folder)
+        assert main(["reproduce", "fig10b", "--quick", "--out", str(folder), "--overwrite"]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and "thesis.tex" in err[0] and "did not write" in err[0], err
+        with pytest.raises(ValueError, match="thesis.tex"):
+            run(["fig10b"], folder, quick=True, overwrite=True)
+        assert _state(folder) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bare", "rep"]  # no staging, no lock left
+    # Only listed files: one of them replaced by a folder of the user's is not gearpair's either.
+    (mixed / "thesis.tex").unlink()
+    (mixed / "fig5b.png").unlink()
+    (mixed / "fig5b.png").mkdir()
+    with pytest.raises(ValueError, match="fig5b.png"):
+        run(["fig10b"], mixed, quick=True, overwrite=True)
+    # Nothing but what a reproduction wrote: replaced, the old files gone, the new ones listed.
+    shutil.rmtree(mixed)
+    _earlier_reproduction(mixed, ["fig5b.png", "checks.json"])
+    run(["fig10b"], mixed, quick=True, overwrite=True)
+    names = {p.name for p in mixed.iterdir()}
+    assert "fig5b.png" not in names and {"fig10b.png", "fig10b.svg", "fig10b.nc", "checks.json"} <= names
+    assert set(json.loads((mixed / MARKER).read_text())["files"]) == names - {MARKER}
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bare", "rep"]
+
+
+def test_a_second_run_on_the_same_folder_is_refused_naming_the_first(tmp_path, capsys):
+    import socket
+
+    from gearpair.cli import main
+    from gearpair.output import TargetInUse, _Lock
+
+    # The first run's lock held here (as a run in progress holds it): the second is refused
+    # before any work, one line naming the holder, and writes nothing.
+    out = tmp_path / "rep"
+    lock = _Lock(out, "--out")
+    lock.acquire()
+    try:
+        with pytest.raises(TargetInUse, match=f"pid {os.getpid()} on host"):
+            run(["fig10b"], out, quick=True)
+        assert main(["reproduce", "fig10b", "--quick", "--out", str(out)]) == 2
+    finally:
+        lock.release()
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and f"pid {os.getpid()} on host {socket.gethostname()}" in err[0], err
+    assert [p.name for p in tmp_path.iterdir()] == []  # the lock gone with its holder, nothing else written
+
+
 def test_cli_lists_refuses_and_runs(tmp_path):
     cmd = [sys.executable, "-m", "gearpair", "reproduce"]
     listed = subprocess.run(cmd + ["--list"], capture_output=True, text=True, check=True).stdout.split("\n")

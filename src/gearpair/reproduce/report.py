@@ -4,7 +4,10 @@
 The folder is built under a temporary name beside the target and put in place when the run
 ends, so a run that fails leaves what was there untouched; a run stopped by Ctrl-C keeps the
 panels it had finished (the report says which were not run). An existing folder is replaced
-only with ``overwrite`` and only if an earlier reproduction wrote it.
+only with ``overwrite`` and only if it holds nothing but what an earlier reproduction wrote (its
+marker lists those files; anything else refuses the overwrite, naming it, and nothing is
+deleted). One run writes a folder at a time: the lock of `gearpair.output` (``.NAME.lock``
+beside the folder) is taken before the folder is checked and held until the run ends.
 """
 
 from __future__ import annotations
@@ -25,10 +28,11 @@ from .claims import VERDICTS
 from .compute import FULL, QUICK, Context
 from .panels import GROUPS, PANELS
 
-__all__ = ["Report", "run", "select", "verdicts", "count", "unique_claims", "MARKER"]
+__all__ = ["Report", "run", "select", "verdicts", "count", "unique_claims", "MARKER", "foreign", "check_out"]
 
 MARKER = ".gearpair-reproduce"
-"""The file that marks a folder as written by `run` (and so replaceable with ``overwrite``)."""
+"""The file that marks a folder as written by `run`: JSON listing the files the run wrote (only
+those are replaced with ``overwrite``)."""
 
 
 def select(names) -> list[str]:
@@ -49,19 +53,51 @@ def select(names) -> list[str]:
     return [n for n in PANELS if n in chosen]
 
 
-def check_out(out, overwrite: bool = False) -> Path:
-    """Refuse an output folder that cannot be written or must not be replaced."""
-    out = Path(out)
+def _written(folder: Path) -> set[str] | None:
+    """The names of the files the reproduction in ``folder`` wrote, from its marker (None: no
+    marker gearpair can read, e.g. one of a version that did not list them)."""
+    try:
+        doc = json.loads((folder / MARKER).read_text())
+        return {str(n) for n in doc["files"]}
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
+def foreign(folder) -> list[Path]:
+    """What in the reproduction ``folder`` gearpair did not write: every entry but its marker and
+    the plain files the marker lists (all of them when there is no readable marker). The one
+    rule of what ``overwrite`` may delete."""
+    folder = Path(folder)
+    written = _written(folder) or set()
+    return [p for p in sorted(folder.iterdir()) if p.name != MARKER
+            and not (p.name in written and p.is_file() and not p.is_symlink())]
+
+
+def _check_folder(out: Path) -> None:
     if not out.parent.is_dir():
         raise ValueError(f"--out must be in an existing folder, got {str(out)!r}")
     if not os.access(out.parent, os.W_OK):
         raise ValueError(f"--out must be in a writable folder, got {str(out)!r}")
+
+
+def check_out(out, overwrite: bool = False) -> Path:
+    """Refuse an output folder that cannot be written or must not be replaced (see the module
+    docstring); the caller holds its lock."""
+    out = Path(out)
+    _check_folder(out)
+    if out.is_symlink():
+        raise ValueError(f"--out {str(out)!r} is a symbolic link: it is never replaced")
     if out.exists():
         if not out.is_dir():
             raise ValueError(f"--out must be a folder, got the file {str(out)!r}")
         if any(out.iterdir()):
             if not (out / MARKER).is_file():
                 raise ValueError(f"--out {str(out)!r} holds files gearpair did not write; give a new or empty folder")
+            others = foreign(out)
+            if others:
+                more = f" (and {len(others) - 1} more)" if len(others) > 1 else ""
+                raise ValueError(f"--out {str(out)!r} holds {others[0].name}{more}, which gearpair did not write: "
+                                 "the folder is not replaced and nothing in it is deleted; give a new folder")
             if not overwrite:
                 raise ValueError(f"--out {str(out)!r} holds an earlier reproduction; give --overwrite to replace it")
     return out
@@ -124,8 +160,20 @@ def run(names, out, *, quick: bool = False, overwrite: bool = False, log=None) -
 
     ``log`` is called with a line of text before and after each panel.
     """
+    from ..output import _Lock  # the one-writer rule of every output (private there; used as is)
+
     panels = select(names)
-    out = check_out(out, overwrite)
+    out = Path(out)
+    _check_folder(out)  # before the lock: its file goes into that folder
+    lock = _Lock(out, "--out")
+    lock.acquire()
+    try:
+        return _run(panels, check_out(out, overwrite), quick, log)
+    finally:
+        lock.release()
+
+
+def _run(panels, out: Path, quick: bool, log) -> Report:
     settings = QUICK if quick else FULL
     ctx = Context(settings)
     staging = out.parent / f".{out.name}.{secrets.token_hex(4)}.partial"
@@ -166,7 +214,9 @@ def run(names, out, *, quick: bool = False, overwrite: bool = False, log=None) -
         report.seconds = time.perf_counter() - started
         (staging / "checks.json").write_text(json.dumps(report.document(), indent=1))
         (staging / "index.html").write_text(_page(report))
-        (staging / MARKER).write_text(f"written by gearpair {__version__} reproduce\n")
+        files = sorted(p.name for p in staging.iterdir())
+        (staging / MARKER).write_text(json.dumps({"written_by": f"gearpair {__version__} reproduce",
+                                                  "files": files}, indent=1))
         _commit(staging, out)
     except BaseException:
         shutil.rmtree(staging, ignore_errors=True)
@@ -206,14 +256,30 @@ thin period 2. The parameters are printed as the paper writes them (ε, ζ = ε�
 
 
 def _commit(staging: Path, out: Path) -> None:
-    """Put the finished folder in place; an earlier reproduction there goes only after."""
+    """Put the finished folder in place; an earlier reproduction there goes only after, and only
+    the files it wrote (the folder is checked again: the user may have put a file there while the
+    run lasted, which then refuses the overwrite)."""
     old = None
     if out.exists():
+        others = foreign(out)
+        if others:
+            raise ValueError(f"--out {str(out)!r}: {others[0].name} appeared there while this run was writing, "
+                             "and gearpair did not write it: the folder is left as it was (nothing was written)")
         old = out.parent / f".{out.name}.{secrets.token_hex(4)}.old"
         out.rename(old)
     staging.rename(out)
     if old is not None:
-        shutil.rmtree(old, ignore_errors=True)
+        for name in _written(old) or ():
+            if (old / name).is_file() and not (old / name).is_symlink():
+                (old / name).unlink()
+        (old / MARKER).unlink(missing_ok=True)
+        try:
+            old.rmdir()
+        except OSError:  # a file of the user's arrived in the instant since the check: kept
+            import warnings
+
+            warnings.warn(f"--out {out}: the earlier reproduction's folder, moved to {old}, held a file gearpair "
+                          "did not write; it was kept there", UserWarning, stacklevel=3)
 
 
 def _shift_text(c: dict) -> str:
