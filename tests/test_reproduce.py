@@ -149,6 +149,10 @@ def test_an_error_bar_that_straddles_the_threshold_leaves_the_claim_undecided():
     assert claim("crisis", rule, {}, False, "-", shift=shift, holds_shifted=False).verdict == "contradicted"
     assert claim("crisis", rule, {}, False, "-", shift=shift, holds_shifted=None).verdict == "undecided"
     assert claim("crisis", rule, {}, True, "-", shift=shift, holds_shifted=False).verdict == "supported"
+    # Shifted means the rule fails at the paper's value: undecided there stays undecided,
+    # whatever the model's value says.
+    assert claim("crisis", rule, {}, None, "-", shift=shift, holds_shifted=True).verdict == "undecided"
+    assert claim("crisis", rule, {}, None, "-", shift=shift, holds_shifted=False).verdict == "undecided"
 
 
 def test_the_route_to_chaos_gets_the_same_verdicts_at_both_resolutions():

@@ -100,17 +100,20 @@ class Claim:
 
     @property
     def verdict(self) -> str:
-        """`supported` when the rule holds at the paper's value; `supported at a shifted value`
-        when it fails there and holds at the model's value; `undecided` when an error bar
-        straddles the threshold (at the paper's value, or at the model's where it fails at the
-        paper's); `contradicted` otherwise."""
+        """`supported` when the rule holds at the paper's value; `undecided` when an error bar
+        straddles the threshold there (the paper's value not decided, whatever the model's
+        says); `supported at a shifted value` only when the rule fails at the paper's value and
+        holds at the model's; `undecided` when it fails at the paper's and the model's is not
+        decided; `contradicted` otherwise."""
         if self.holds:
             return "supported"
-        if self.shift is not None and self.shift.model is not None and self.holds_shifted:
-            return "supported at a shifted value"
-        if self.holds is None or (self.shift is not None and self.holds_shifted is None
-                                  and self.shift.model is not None):
+        if self.holds is None:
             return "undecided"
+        if self.shift is not None and self.shift.model is not None:
+            if self.holds_shifted:
+                return "supported at a shifted value"
+            if self.holds_shifted is None:
+                return "undecided"
         return "contradicted"
 
     def as_dict(self) -> dict:
