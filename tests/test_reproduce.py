@@ -39,7 +39,7 @@ EXPECTED = {
     "fig9a-type-IV-method": "supported", "fig10a-period": "supported", "fig10b-period": "supported",
     "fig10c-period": "supported", "fig10d-crisis": "supported at a shifted value",
     "fig10e-intermittency": "supported at a shifted value", "fig11-small-chaotic-intervals": "contradicted",
-    "fig10-chaotic-intervals-grow": "supported at a shifted value", "fig10f-chaotic": "supported",
+    "fig10-chaotic-intervals-grow": "contradicted", "fig10f-chaotic": "supported",
     "fig10f-attractor": "supported at a shifted value", "fig10-second-crisis": "supported at a shifted value",
     "fig12a-superharmonics": "supported", "fig12a-agreement": "supported", "fig12b-superharmonics": "supported",
     "fig12b-agreement": "supported",
@@ -153,6 +153,24 @@ def test_an_error_bar_that_straddles_the_threshold_leaves_the_claim_undecided():
     # whatever the model's value says.
     assert claim("crisis", rule, {}, None, "-", shift=shift, holds_shifted=True).verdict == "undecided"
     assert claim("crisis", rule, {}, None, "-", shift=shift, holds_shifted=False).verdict == "undecided"
+
+
+def test_gradual_needs_a_steady_fall_not_a_jump_and_a_plateau():
+    from gearpair.reproduce.route import gradual
+
+    omegas = [0.22123, 0.2212, 0.2210, 0.2208, 0.2206, 0.2205]
+    # The model's regular shares (issue 20's sections): 92 % of the fall in the first step, then flat.
+    jump = [0.0722, 0.0115, 0.0117, 0.0105, 0.0147, 0.00617]
+    ok, v = gradual(omegas, jump)
+    assert not ok and v["largest_step"] / v["fall"] > 0.9 and v["rank_correlation"] < 0.8
+    # The same end points reached in even steps: gradual; with the first step carrying most of
+    # it (yet monotone, rank correlation 1): not.
+    assert gradual(omegas, list(np.linspace(0.0722, 0.00617, 6)))[0]
+    steep = [0.0722, 0.012, 0.011, 0.010, 0.008, 0.00617]
+    ok, v = gradual(omegas, steep)
+    assert not ok and v["rank_correlation"] == pytest.approx(1.0)
+    # Monotone and even but not down to complete chaos (<= 1 %): not.
+    assert not gradual(omegas, list(np.linspace(0.30, 0.05, 6)))[0]
 
 
 def test_the_route_to_chaos_gets_the_same_verdicts_at_both_resolutions():

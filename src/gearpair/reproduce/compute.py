@@ -65,6 +65,9 @@ CRISIS_SEARCH = (0.2213, 0.2212)
 CRISIS_PERIODS = 3000
 """Periods a motion must stay within `BAND` to count as still on the cascade's band."""
 
+ATTRACTOR_OMEGA = 0.2206
+"""Ω whose chaotic attractor supplies the starts of the lifetimes (`Context.second_crisis`)."""
+
 SECOND_CRISIS_GRID = (0.2206, 0.2205, 0.2204, 0.2203, 0.2202, 0.2201, 0.2200, 0.2199)
 """Ω at which the lifetime of the chaos is measured, to locate the second crisis (back to n = 1)."""
 
@@ -335,14 +338,13 @@ class Context:
         ``lyapunov_periods`` when the motion does not settle within ``lifetime_periods``), so
         the window holds the chaotic motion and not the end of a transient."""
         from ..dynamics.lyapunov import lyapunov_exponents
-        from ..dynamics.transients import transient_lifetime
 
         s = self.settings
         start = self.cascade(omega)
 
         def compute():
             model = preset("fig10", omega=omega)
-            life = transient_lifetime(model, *start, max_periods=s.lifetime_periods)
+            life = self.cascade_lifetime(omega)
             periods = s.lyapunov_periods if life is None else max(16, int(0.9 * life))
             lam = lyapunov_exponents(model, *start, transient=0, periods=periods)
             return {"lifetime": life, "periods": periods, "lambda1": float(lam.exponents[0]),
@@ -350,12 +352,23 @@ class Context:
 
         return self._cached(("chaos_window", omega), compute)
 
+    def cascade_lifetime(self, omega: float) -> int | None:
+        """Periods until the motion the cascade reached at Ω settles (`transient_lifetime`;
+        None: still chaotic after ``lifetime_periods``)."""
+        from ..dynamics.transients import transient_lifetime
+
+        def compute():
+            return transient_lifetime(preset("fig10", omega=omega), *self.cascade(omega),
+                                      max_periods=self.settings.lifetime_periods)
+
+        return self._cached(("cascade_lifetime", omega), compute)
+
     def second_crisis(self) -> dict:
         """The crisis that ends the chaotic attractor (the return to n = 1): lifetimes of the
         chaos at each Ω of `SECOND_CRISIS_GRID`, from states on the chaotic attractor of
         Ω = 0.2206; the crisis lies between the lowest Ω where every start stays chaotic for
         ``lifetime_periods`` and the next one below (None when the grid does not bracket it)."""
-        rows = {w: self.lifetimes("fig10", w, 0.2206) for w in SECOND_CRISIS_GRID}
+        rows = {w: self.lifetimes("fig10", w, ATTRACTOR_OMEGA) for w in SECOND_CRISIS_GRID}
         chaotic = [w for w in SECOND_CRISIS_GRID if all(x is None for x in rows[w])]
         lowest = min(chaotic, default=None)
         below = [w for w in SECOND_CRISIS_GRID if lowest is not None and w < lowest]

@@ -15,7 +15,7 @@ import numpy as np
 from ..plotting.response import title_model
 from ..presets import PRESETS
 from .claims import Shift, above, both, claim
-from .compute import BAND, Context, dataset as _dataset
+from .compute import ATTRACTOR_OMEGA, BAND, Context, dataset as _dataset
 
 __all__ = ["FIG10_OMEGA", "draw_fig10", "draw_fig11", "FIG10_CLAIMS", "fig11_claims", "growth_omegas"]
 
@@ -96,6 +96,18 @@ def _spearman(x, y) -> float:
     return float(np.corrcoef(rx, ry)[0, 1]) if len(x) > 2 else float("nan")
 
 
+TREND = 0.8
+"""Rank correlation with Ω a sequence must reach to count as falling steadily as Ω falls (out of
+1: six points in order; 0.8 allows up to three neighbouring pairs swapped in six, 0.83)."""
+
+
+def falls_with_omega(omegas, values) -> tuple[bool, float]:
+    """The one rule of 'progressively' / 'gradually' over a sequence of Ω: the values fall as Ω
+    falls, a monotone trend by rank correlation (>= `TREND`); and the rank correlation."""
+    rho = _spearman(list(omegas), list(values))
+    return bool(np.isfinite(rho) and rho >= TREND), rho
+
+
 # Claims ------------------------------------------------------------------------------------------
 
 def _period_claim(name: str, n: int):
@@ -163,27 +175,40 @@ def small_chaos_claim(ctx: Context):
         holds_shifted=rule(vm))
 
 
+def gradual(omegas, shares) -> tuple[bool, dict]:
+    """The rule of 'increase gradually ... until completely chaotic' on the regular shares of the
+    sections over decreasing Ω: they fall with Ω (`falls_with_omega`), to at most 1 % at the last,
+    and no single step between neighbours carries more than half of the fall (an abrupt change
+    followed by a plateau is not gradual)."""
+    trend, rho = falls_with_omega(omegas, shares)
+    fall = shares[0] - shares[-1]
+    step = max((a - b for a, b in zip(shares, shares[1:])), default=0.0)
+    ok = trend and shares[-1] <= 0.01 and fall > 0 and step <= 0.5 * fall
+    return bool(ok), {"rank_correlation": rho, "largest_step": step, "fall": fall}
+
+
 def growth_claim(ctx: Context):
     model_range = growth_omegas(ctx)
     paper_range = [PAPER_CRISIS, 0.2212, 0.2210, 0.2208, 0.2206, 0.2205, 0.2204, PAPER_CHAOS]
 
     def rule(omegas):
         rows = [section_numbers(ctx, w)[0] for w in omegas]
-        shares = [r["regular_share"] for r in rows]
-        ok = rows[0]["irregular_intervals"] > 0 and shares[-1] < shares[0] and shares[-1] <= 0.01 \
-            and max(shares[1:]) <= shares[0]
-        return ok, rows
+        ok, values = gradual(omegas, [r["regular_share"] for r in rows])
+        return rows[0]["irregular_intervals"] > 0 and ok, {"rows": rows, **values}
 
-    at_paper, rows_p = rule(paper_range)
-    at_model, rows_m = rule(model_range)
-    table = lambda rows: ", ".join(f"{r['omega']:.7g}: {_pct(r['regular_share'])}" for r in rows)  # noqa: E731
+    at_paper, vp = rule(paper_range)
+    at_model, vm = rule(model_range)
+    table = lambda v: (", ".join(f"{r['omega']:.7g}: {_pct(r['regular_share'])}" for r in v["rows"])  # noqa: E731
+                       + f" (rank correlation {v['rank_correlation']:.2f}; the largest step "
+                       f"{100 * v['largest_step']:.3g} of the {100 * v['fall']:.3g} percentage points of the fall)")
     return claim(
         "The intervals of the chaotic motion increase gradually, by decreasing the value of Ω, up until about "
-        f"Ω = {PAPER_CHAOS}, where the motion becomes completely chaotic.", "from the first Ω to the last the "
-        "share of regular sections falls (none later above the first's) to at most 1 %, and the first Ω has "
-        "irregular intervals: over the paper's range (0.221314 to 0.2203) and the model's (just below its crisis "
-        "to the lowest Ω where its chaos is an attractor)", {"paper": rows_p, "model": rows_m}, at_paper,
-        f"regular share, the paper's range: {table(rows_p)}; the model's: {table(rows_m)}",
+        f"Ω = {PAPER_CHAOS}, where the motion becomes completely chaotic.", "the first Ω has irregular intervals, "
+        f"the share of regular sections falls with Ω (rank correlation >= {TREND}) to at most 1 % at the last, and "
+        "no single step between neighbouring Ω carries more than half of the fall: over the paper's range "
+        "(0.221314 to 0.2203) and the model's (just below its crisis to the lowest Ω where its chaos is an "
+        "attractor)", {"paper": vp, "model": vm}, at_paper,
+        f"regular share, the paper's range: {table(vp)}; the model's: {table(vm)}",
         key="fig10-chaotic-intervals-grow", panels=("fig10d", "fig10f"),
         shift=Shift("Ω", PAPER_CHAOS, model_range[-1], "the lowest Ω of the grid where every start on the chaotic "
                     "attractor stays chaotic (Context.second_crisis)"), holds_shifted=at_model)
@@ -197,6 +222,14 @@ def chaos_claims(ctx: Context):
     settled = [x for x in lifetimes if x is not None]
     attractor_omegas = [om for om, xs in second["lifetimes"].items() if all(x is None for x in xs)]
     lowest = min(attractor_omegas, default=None)
+    # At the model's value the rule needs a start of its own: the starts above come from the
+    # attractor of ATTRACTOR_OMEGA, where they stay chaotic by construction. So: an Ω below that
+    # one, and from the state the cascade reached there the motion stays chaotic as long.
+    testable = lowest is not None and lowest < ATTRACTOR_OMEGA and round(lowest, 7) in ctx._cascade_grid()
+    own = ctx.cascade_lifetime(lowest) if testable else None
+    holds_model = testable and own is None
+    own_text = ("" if lowest is None or lowest >= ATTRACTOR_OMEGA else
+                f"; from the cascade's own state there it {'stays chaotic' if own is None else f'settles after {own} periods'}")
     life = "does not settle" if w["lifetime"] is None else f"settles on n = 1 after {w['lifetime']} periods"
     return [
         claim(f"At about Ω = {PAPER_CHAOS} the motion becomes completely chaotic (over an integration window).",
@@ -205,14 +238,17 @@ def chaos_claims(ctx: Context):
               f"from the cascade's state the motion {life}; over its first {w['periods']} periods "
               f"{_lam_text(w)}", key="fig10f-chaotic", panels=("fig10f",)),
         claim(f"At Ω = {PAPER_CHAOS} the motion is completely chaotic: a chaotic attractor, not a transient.",
-              f"from every one of {len(lifetimes)} states on the chaotic attractor of Ω = 0.2206 the motion stays "
+              f"from every one of {len(lifetimes)} states on the chaotic attractor of Ω = {ATTRACTOR_OMEGA} the motion stays "
               f"chaotic for {s.lifetime_periods} periods", {"lifetimes": lifetimes, "max_periods": s.lifetime_periods,
                                                             "by_omega": second["lifetimes"]},
               not settled, f"at {PAPER_CHAOS}: {len(settled)} of {len(lifetimes)} starts settle on an n = 1 motion, "
               f"after {', '.join(map(str, settled)) or '-'} periods (a chaotic transient); the lowest Ω where every "
-              f"start stays chaotic is {lowest}", key="fig10f-attractor", panels=("fig10f",),
-              shift=Shift("Ω", PAPER_CHAOS, lowest, "the lowest Ω of the grid where every start on the chaotic "
-                          "attractor stays chaotic"), holds_shifted=lowest is not None),
+              f"start stays chaotic is {lowest}{own_text}", key="fig10f-attractor", panels=("fig10f",),
+              shift=Shift("Ω", PAPER_CHAOS, lowest, f"the lowest Ω of the grid where every start on the chaotic "
+                          f"attractor of {ATTRACTOR_OMEGA} stays chaotic; there the rule is applied to a start not "
+                          f"taken from that attractor: the state the Fig. 10 cascade reached (it must stay chaotic "
+                          f"for {s.lifetime_periods} periods, and the Ω must lie below {ATTRACTOR_OMEGA})"),
+              holds_shifted=holds_model),
         second_crisis_claim(ctx),
     ]
 
@@ -224,9 +260,8 @@ def second_crisis_claim(ctx: Context):
     bracket = second["bracket"]
     below = [w for w in rows if bracket is not None and w <= bracket[0]]
     medians = {w: _median(rows[w], float("inf")) for w in below}
-    rho = _spearman(list(medians), list(medians.values())) if len(below) > 2 else float("nan")
+    shorter, rho = falls_with_omega(list(medians), list(medians.values()))
     settles = bool(below) and all(any(x is not None for x in rows[w]) for w in below)
-    shorter = bool(np.isfinite(rho) and rho >= 0.8)
     at_paper = bracket is not None and bracket[1] < PAPER_CHAOS and settles and shorter
     at_model = bracket is not None and settles and shorter
     said = ", ".join(f"{w:g}: {'> ' + str(s.lifetime_periods) if not np.isfinite(m) else f'{m:.0f}'}"
@@ -234,10 +269,10 @@ def second_crisis_claim(ctx: Context):
     return claim(
         f"At some Ω below {PAPER_CHAOS} the chaotic response settles to an n = 1 motion through another boundary "
         "crisis; below the crisis value the transition from chaotic to periodic response is completed in a "
-        "progressively shorter time.", f"from {s.lifetime_starts} states on the chaotic attractor of Ω = 0.2206: "
+        "progressively shorter time.", f"from {s.lifetime_starts} states on the chaotic attractor of Ω = {ATTRACTOR_OMEGA}: "
         f"above the crisis every start stays chaotic for {s.lifetime_periods} periods, below it some settle at "
         "every Ω, the crisis lies below the paper's 0.2203, and the median lifetime falls with Ω (rank correlation "
-        ">= 0.8)", {"lifetimes": rows, "bracket": bracket, "median_lifetimes": medians, "rank_correlation": rho},
+        f">= {TREND})", {"lifetimes": rows, "bracket": bracket, "median_lifetimes": medians, "rank_correlation": rho},
         at_paper, (f"crisis between Ω = {bracket[0]:g} and {bracket[1]:g} (above the paper's 0.2203)" if bracket
                    else "no crisis in the grid") + f"; median lifetimes below it: {said}; rank correlation {rho:.2f}",
         key="fig10-second-crisis", panels=("fig10f",),
