@@ -248,6 +248,26 @@ def test_overwrite_replaces_only_what_a_reproduction_wrote(tmp_path, capsys):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bare", "rep"]
 
 
+def test_a_file_put_in_the_folder_during_the_run_refuses_the_overwrite_at_the_end(tmp_path, monkeypatch):
+    import gearpair.reproduce.report as report
+
+    folder = _earlier_reproduction(tmp_path / "rep", ["fig5b.png", "checks.json"])
+
+    def panel(ctx, name, staging):  # a panel drawn instantly, while the user saves a file into --out
+        (staging / f"{name}.png").write_text("new")
+        (folder / "thesis.tex").write_text("notes")
+        return {"name": name, "title": name, "status": "done", "image": f"{name}.png", "vector_image": "",
+                "data": "", "claims": []}
+
+    monkeypatch.setattr(report, "_panel", panel)
+    before = _state(folder)
+    with pytest.raises(ValueError, match="thesis.tex appeared there"):
+        run(["fig10b"], folder, quick=True, overwrite=True)
+    # The earlier reproduction and the user's file as they were; no staging or lock left.
+    assert _state(folder) == before | {"thesis.tex": b"notes"}
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["rep"]
+
+
 def test_a_second_run_on_the_same_folder_is_refused_naming_the_first(tmp_path, capsys):
     import socket
 
