@@ -96,7 +96,9 @@ def check_out(out, overwrite: bool = False) -> Path:
             others = foreign(out)
             if others:
                 more = f" (and {len(others) - 1} more)" if len(others) > 1 else ""
-                raise ValueError(f"--out {str(out)!r} holds {others[0].name}{more}, which gearpair did not write: "
+                why = "" if _written(out) is not None else (
+                    " (its marker lists no files: an empty one, or one written before markers listed them)")
+                raise ValueError(f"--out {str(out)!r} holds {others[0].name}{more}, which gearpair did not write{why}: "
                                  "the folder is not replaced and nothing in it is deleted; give a new folder")
             if not overwrite:
                 raise ValueError(f"--out {str(out)!r} holds an earlier reproduction; give --overwrite to replace it")
