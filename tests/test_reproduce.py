@@ -39,7 +39,7 @@ EXPECTED = {
     "fig9a-type-IV-method": "supported", "fig10a-period": "supported", "fig10b-period": "supported",
     "fig10c-period": "supported", "fig10d-crisis": "supported at a shifted value",
     "fig10e-intermittency": "supported at a shifted value", "fig11-small-chaotic-intervals": "contradicted",
-    "fig10-chaotic-intervals-grow": "supported at a shifted value", "fig10f-chaotic": "supported",
+    "fig10-chaotic-intervals-grow": "contradicted", "fig10f-chaotic": "supported",
     "fig10f-attractor": "supported at a shifted value", "fig10-second-crisis": "supported at a shifted value",
     "fig12a-superharmonics": "supported", "fig12a-agreement": "supported", "fig12b-superharmonics": "supported",
     "fig12b-agreement": "supported",
@@ -149,6 +149,28 @@ def test_an_error_bar_that_straddles_the_threshold_leaves_the_claim_undecided():
     assert claim("crisis", rule, {}, False, "-", shift=shift, holds_shifted=False).verdict == "contradicted"
     assert claim("crisis", rule, {}, False, "-", shift=shift, holds_shifted=None).verdict == "undecided"
     assert claim("crisis", rule, {}, True, "-", shift=shift, holds_shifted=False).verdict == "supported"
+    # Shifted means the rule fails at the paper's value: undecided there stays undecided,
+    # whatever the model's value says.
+    assert claim("crisis", rule, {}, None, "-", shift=shift, holds_shifted=True).verdict == "undecided"
+    assert claim("crisis", rule, {}, None, "-", shift=shift, holds_shifted=False).verdict == "undecided"
+
+
+def test_gradual_needs_a_steady_fall_not_a_jump_and_a_plateau():
+    from gearpair.reproduce.route import gradual
+
+    omegas = [0.22123, 0.2212, 0.2210, 0.2208, 0.2206, 0.2205]
+    # The model's regular shares (issue 20's sections): 92 % of the fall in the first step, then flat.
+    jump = [0.0722, 0.0115, 0.0117, 0.0105, 0.0147, 0.00617]
+    ok, v = gradual(omegas, jump)
+    assert not ok and v["largest_step"] / v["fall"] > 0.9 and v["rank_correlation"] < 0.8
+    # The same end points reached in even steps: gradual; with the first step carrying most of
+    # it (yet monotone, rank correlation 1): not.
+    assert gradual(omegas, list(np.linspace(0.0722, 0.00617, 6)))[0]
+    steep = [0.0722, 0.012, 0.011, 0.010, 0.008, 0.00617]
+    ok, v = gradual(omegas, steep)
+    assert not ok and v["rank_correlation"] == pytest.approx(1.0)
+    # Monotone and even but not down to complete chaos (<= 1 %): not.
+    assert not gradual(omegas, list(np.linspace(0.30, 0.05, 6)))[0]
 
 
 def test_the_route_to_chaos_gets_the_same_verdicts_at_both_resolutions():
@@ -172,6 +194,100 @@ def test_an_existing_folder_is_refused_unless_it_is_an_earlier_reproduction_and_
     with pytest.raises(ValueError, match="--overwrite"):
         run(["fig10a"], out, quick=True)
     assert (out / "fig4a.png").is_file()
+
+
+def _earlier_reproduction(folder, listed, others=()):
+    """A folder as an earlier run leaves it: its marker listing ``listed``, those files, and
+    ``others`` (files a user put there)."""
+    from gearpair.reproduce.report import MARKER
+
+    folder.mkdir()
+    (folder / MARKER).write_text(json.dumps({"written_by": "gearpair reproduce", "files": list(listed)}))
+    for name in (*listed, *others):
+        (folder / name).write_text(name)
+    return folder
+
+
+def _state(folder):
+    return {p.name: p.read_bytes() for p in sorted(folder.iterdir())}
+
+
+def test_overwrite_replaces_only_what_a_reproduction_wrote(tmp_path, capsys):
+    from gearpair.cli import main
+    from gearpair.reproduce.report import MARKER
+
+    # A user's file in the folder refuses the overwrite, naming it; nothing is deleted, at the
+    # command line (one line, status 2) as in the library -- also beside a bare (unlisting) marker.
+    mixed = _earlier_reproduction(tmp_path / "rep", ["fig5b.png", "checks.json"], ["thesis.tex"])
+    bare = tmp_path / "bare"
+    bare.mkdir()
+    (bare / MARKER).write_text("")
+    (bare / "thesis.tex").write_text("notes")
+    for folder in (mixed, bare):
+        before = _state(folder)
+        assert main(["reproduce", "fig10b", "--quick", "--out", str(folder), "--overwrite"]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and "thesis.tex" in err[0] and "did not write" in err[0], err
+        with pytest.raises(ValueError, match="thesis.tex"):
+            run(["fig10b"], folder, quick=True, overwrite=True)
+        assert _state(folder) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bare", "rep"]  # no staging, no lock left
+    # Only listed files: one of them replaced by a folder of the user's is not gearpair's either.
+    (mixed / "thesis.tex").unlink()
+    (mixed / "fig5b.png").unlink()
+    (mixed / "fig5b.png").mkdir()
+    with pytest.raises(ValueError, match="fig5b.png"):
+        run(["fig10b"], mixed, quick=True, overwrite=True)
+    # Nothing but what a reproduction wrote: replaced, the old files gone, the new ones listed.
+    shutil.rmtree(mixed)
+    _earlier_reproduction(mixed, ["fig5b.png", "checks.json"])
+    run(["fig10b"], mixed, quick=True, overwrite=True)
+    names = {p.name for p in mixed.iterdir()}
+    assert "fig5b.png" not in names and {"fig10b.png", "fig10b.svg", "fig10b.nc", "checks.json"} <= names
+    assert set(json.loads((mixed / MARKER).read_text())["files"]) == names - {MARKER}
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bare", "rep"]
+
+
+def test_a_file_put_in_the_folder_during_the_run_refuses_the_overwrite_at_the_end(tmp_path, monkeypatch):
+    import gearpair.reproduce.report as report
+
+    folder = _earlier_reproduction(tmp_path / "rep", ["fig5b.png", "checks.json"])
+
+    def panel(ctx, name, staging):  # a panel drawn instantly, while the user saves a file into --out
+        (staging / f"{name}.png").write_text("new")
+        (folder / "thesis.tex").write_text("notes")
+        return {"name": name, "title": name, "status": "done", "image": f"{name}.png", "vector_image": "",
+                "data": "", "claims": []}
+
+    monkeypatch.setattr(report, "_panel", panel)
+    before = _state(folder)
+    with pytest.raises(ValueError, match="thesis.tex appeared there"):
+        run(["fig10b"], folder, quick=True, overwrite=True)
+    # The earlier reproduction and the user's file as they were; no staging or lock left.
+    assert _state(folder) == before | {"thesis.tex": b"notes"}
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["rep"]
+
+
+def test_a_second_run_on_the_same_folder_is_refused_naming_the_first(tmp_path, capsys):
+    import socket
+
+    from gearpair.cli import main
+    from gearpair.output import TargetInUse, _Lock
+
+    # The first run's lock held here (as a run in progress holds it): the second is refused
+    # before any work, one line naming the holder, and writes nothing.
+    out = tmp_path / "rep"
+    lock = _Lock(out, "--out")
+    lock.acquire()
+    try:
+        with pytest.raises(TargetInUse, match=f"pid {os.getpid()} on host"):
+            run(["fig10b"], out, quick=True)
+        assert main(["reproduce", "fig10b", "--quick", "--out", str(out)]) == 2
+    finally:
+        lock.release()
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and f"pid {os.getpid()} on host {socket.gethostname()}" in err[0], err
+    assert [p.name for p in tmp_path.iterdir()] == []  # the lock gone with its holder, nothing else written
 
 
 def test_cli_lists_refuses_and_runs(tmp_path):
