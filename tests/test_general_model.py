@@ -224,6 +224,20 @@ def test_presets_orbits_obey_liouville(name):
     assert o.liouville_error < 1e-9
 
 
+def test_a_free_modes_multiplier_just_under_one_is_neutral_not_stable():
+    # shaft_inertias has a free rigid rotation: its multiplier is 1 exactly (the mode has no
+    # stiffness and no damping), and this orbit's monodromy puts it at 1 - 2.6e-14 by round-off
+    # (the repro). Within results.NEUTRAL_TOL of the unit circle it is neutral: the
+    # monodromy cannot tell it from 1, so it must not count as stable.
+    s = system_preset("shaft_inertias")
+    tr = simulate_system(s, transient=300, periods=2, samples_per_period=4)
+    o = find_system_orbit(s, guess=tr.y[0])
+    top = float(np.max(np.abs(o.multipliers)))
+    assert o.converged and abs(top - 1.0) < 1e-12
+    assert not o.stable
+    assert "neutral" in repr(o) and ", stable" not in repr(o)
+
+
 def _rect_fourier(low, high, frac, phase, order):
     n = np.arange(1, order + 1)
     a = (np.sin(2 * np.pi * n * (phase + frac)) - np.sin(2 * np.pi * n * phase)) / (np.pi * n)

@@ -252,17 +252,25 @@ class SteadyState(_Result):
 # A type IV motion (free flight) has the multiplier 1 exactly: its mean position is free
 # (paper sect. 3.4: B2 is set by the initial conditions). It is stable in Lyapunov's sense,
 # as the paper says, so a multiplier on the unit circle to this tolerance counts as stable.
+# The same band decides the other way for every other motion: a multiplier within NEUTRAL_TOL
+# of the unit circle is neutral (on it, as far as the monodromy can tell), not stable. The
+# monodromies come from the variational equations at rtol 1e-12 and are good to ~1e-11
+# (Liouville's formula holds to a few 1e-12 on the presets); a simple multiplier is off by its
+# condition number times that, so 1e-8 leaves three orders for conditioning, while a neutral
+# multiplier 1 that round-off puts at 1 - 3e-14 (the free rotation of ``shaft_inertias``)
+# falls inside the band.
 NEUTRAL_TOL = 1e-8
 
 
 def is_stable(multipliers, types=None) -> np.ndarray:
-    """Stable: every multiplier inside the unit circle; for type IV motions, on it to NEUTRAL_TOL.
+    """Stable: every multiplier inside the unit circle by more than NEUTRAL_TOL; for type IV
+    motions, on it to NEUTRAL_TOL.
 
     ``types`` holds the motion type of each row of ``multipliers`` (None: not type IV).
     """
     modulus = np.max(np.abs(np.atleast_2d(multipliers)), axis=-1)
     neutral = np.array([t is MotionType.IV for t in types]) if types is not None else False
-    stable = np.where(neutral, modulus < 1.0 + NEUTRAL_TOL, modulus < 1.0)
+    stable = np.where(neutral, modulus < 1.0 + NEUTRAL_TOL, modulus < 1.0 - NEUTRAL_TOL)
     return stable if np.ndim(multipliers) > 1 else bool(stable[0])
 
 

@@ -106,10 +106,12 @@ class SystemOrbit:
 
     @property
     def stable(self) -> bool:
-        """Converged, and every multiplier inside the unit circle: the one rule of eq. 2's orbits
+        """Converged, and every multiplier inside the unit circle by more than
+        :data:`gearpair.results.NEUTRAL_TOL`: the one rule of eq. 2's orbits
         (:func:`gearpair.results.is_stable`). A neutral multiplier 1 of a free mode (the rigid
-        rotation of ``shaft_inertias``) counts as not stable here; generalising eq. 2's neutral
-        type IV rule to the free modes of a general system is left to a later phase."""
+        rotation of ``shaft_inertias``), even one that round-off puts just under 1, counts as
+        not stable here; generalising eq. 2's neutral type IV rule to the free modes of a
+        general system is left to a later phase."""
         return bool(self.converged and is_stable(self.multipliers))
 
     def _stability(self) -> str:
