@@ -4,6 +4,7 @@ Each test compares against something independent: scipy (tests/scipy_general_ref
 which does not import gearpair), a closed form, Liouville's formula, or the eq. 2 path.
 """
 
+import dataclasses
 import math
 import sys
 from pathlib import Path
@@ -236,6 +237,28 @@ def test_a_free_modes_multiplier_just_under_one_is_neutral_not_stable():
     assert o.converged and abs(top - 1.0) < 1e-12
     assert not o.stable
     assert "neutral" in repr(o) and ", stable" not in repr(o)
+
+
+def test_liouville_is_checked_to_what_det_phi_can_be_known_to():
+    # The review's strongly damped oscillator: c = 4, always in the upper contact (k = 1; the
+    # orbit's z stays in [1.27, 1.33] > 1), so its multipliers are exp((-2 ± sqrt 3) T) in
+    # closed form. det Φ = exp(-4T) ~ 1e-18 is then known only to the round-off of Φ's
+    # entries (~1e-2) times eps, far above 1e-8 * det: the orbit is right and the check must
+    # not call it failed.
+    cl = Clearance((1.0,), (-1.0, 1.0), Fourier(1.0))
+    s = PiecewiseLinearSystem(mass=((1.0,),), damping=((4.0,),), stiffness=((0.0,),), omega=0.61,
+                              forcing=(Fourier(mean=0.3, cos=(0.075,)),), clearances=(cl,), start=(1.3, 0.0))
+    o = find_system_orbit(s)
+    T = 2 * math.pi / 0.61
+    assert o.converged and "Liouville" not in o.message and o.liouville_ok
+    np.testing.assert_allclose(abs(o.multipliers[0]), math.exp((-2 + math.sqrt(3)) * T), rtol=1e-9)
+    # A real failure stays visible: a lightly damped orbit (det ~ 0.36, Φ well conditioned)
+    # whose det is off by 1e-6 relative is 100 times outside LIOUVILLE_RTOL.
+    light = dataclasses.replace(s, damping=((0.1,),))
+    o2 = find_system_orbit(light)
+    assert o2.converged and o2.liouville_ok
+    bad = dataclasses.replace(o2, det=o2.det * (1 + 1e-6))
+    assert not bad.liouville_ok and "FAILED" in repr(bad)
 
 
 def _rect_fourier(low, high, frac, phase, order):

@@ -9,6 +9,7 @@ propagator for this model, continuation, orbit diagrams, Lyapunov spectra, basin
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from typing import NamedTuple
@@ -199,9 +200,13 @@ def find_system_orbit(system: PiecewiseLinearSystem, guess=None, *, period: int 
         mult = np.full(nn, np.nan + 0j)
         det = math.nan
     liouville = math.exp(-system.trace_minv_c() * period * system.period)
-    # Liouville's formula checked on every result: a monodromy that breaks it is not trusted.
-    if converged and not abs(det - liouville) <= LIOUVILLE_RTOL * abs(liouville):
-        message += f"; Liouville check failed (det {det:.6e} against exp(-tr(M^-1 C) nT) = {liouville:.6e})"
-    return SystemOrbit(system=system, state=y, period=period, phase=phase, multipliers=mult, monodromy=M, det=det,
-                       liouville=liouville, z_min=z_min, z_max=z_max, contact=contact, converged=bool(converged),
-                       iterations=int(iterations), residual=float(res), message=message)
+    orbit = SystemOrbit(system=system, state=y, period=period, phase=phase, multipliers=mult, monodromy=M, det=det,
+                        liouville=liouville, z_min=z_min, z_max=z_max, contact=contact, converged=bool(converged),
+                        iterations=int(iterations), residual=float(res), message=message)
+    # Liouville's formula checked on every result (the one rule: SystemOrbit.liouville_ok): a
+    # monodromy that breaks it is not trusted, and the message says so.
+    if converged and not orbit.liouville_ok:
+        orbit = dataclasses.replace(orbit, message=message + (
+            f"; Liouville check failed (det {det:.6e} against exp(-tr(M^-1 C) nT) = {liouville:.6e}, "
+            f"known to {orbit.liouville_scale * LIOUVILLE_RTOL:.1e}): the multipliers are not to be trusted"))
+    return orbit

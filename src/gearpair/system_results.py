@@ -16,8 +16,9 @@ from .results import NEUTRAL_TOL, is_stable
 
 __all__ = ["ContactPattern", "SystemTrajectory", "SystemOrbit", "LIOUVILLE_RTOL"]
 
-# det Φ against exp(−tr(M⁻¹C) nT), relative: the variational equations at 1e-12 keep it to
-# ~1e-11 on the presets; 1e-8 flags a monodromy gone wrong (a missed switch), not rounding.
+# det Φ against exp(−tr(M⁻¹C) nT), relative to what det Φ can be known to (see
+# SystemOrbit.liouville_scale): the variational equations at 1e-12 keep Φ to ~1e-11 on the
+# presets; 1e-8 flags a monodromy gone wrong (a missed switch), not rounding.
 LIOUVILLE_RTOL = 1e-8
 
 
@@ -76,7 +77,12 @@ class SystemOrbit:
     """An n-periodic orbit of the general model by shooting, with its 2n Floquet multipliers.
 
     ``liouville`` is exp(−tr(M⁻¹C) nT), which the product of the multipliers (``det``, the
-    determinant of the monodromy) must equal; ``liouville_error`` their relative difference.
+    determinant of the monodromy) must equal; ``liouville_error`` their relative difference;
+    ``liouville_ok`` whether they agree to what det Φ can be known to (``liouville_scale``).
+    When ``liouville_ok`` is False the monodromy broke Liouville's formula: the multipliers and
+    ``stable`` are not to be trusted (the message says so). Typical causes are a switch the
+    variational equations missed (a grazing contact); shoot again from another guess or
+    another section ``phase`` and compare the multipliers, and report it if it persists.
     """
 
     system: object
@@ -100,9 +106,27 @@ class SystemOrbit:
         return abs(self.det - self.liouville) / abs(self.liouville)
 
     @property
+    def liouville_scale(self) -> float:
+        """What an error in det Φ is measured against: max(|exp(−tr(M⁻¹C) nT)|, σ₁·σ₁⋯σ₂ₙ₋₁).
+
+        d(det Φ) = Σ cof(Φ)ᵢⱼ dΦᵢⱼ, and every cofactor is at most the product of all singular
+        values but the smallest, σ₁⋯σ₂ₙ₋₁; an error in Φ relative to its norm σ₁ moves det Φ by up
+        to that relative error times σ₁·σ₁⋯σ₂ₙ₋₁ = |det Φ|·cond(Φ). For a strongly damped system
+        det Φ is tiny (1e-18) while Φ's entries are not, so a test relative to det Φ alone would
+        fail on the round-off of the product; this scale is what det Φ can be known to.
+        """
+        M = np.asarray(self.monodromy, dtype=float)
+        if not np.all(np.isfinite(M)):
+            return abs(self.liouville)
+        sv = np.linalg.svd(M, compute_uv=False)
+        return max(abs(self.liouville), float(sv[0] * np.prod(sv[:-1])))
+
+    @property
     def liouville_ok(self) -> bool:
-        """Whether det Φ equals exp(−tr(M⁻¹C) nT) to :data:`LIOUVILLE_RTOL`."""
-        return bool(self.liouville_error <= LIOUVILLE_RTOL)
+        """Whether det Φ equals exp(−tr(M⁻¹C) nT) to :data:`LIOUVILLE_RTOL` times
+        :attr:`liouville_scale` (what det Φ can be known to). False: do not trust the
+        multipliers (see the class docstring for what to do)."""
+        return bool(abs(self.det - self.liouville) <= LIOUVILLE_RTOL * self.liouville_scale)
 
     @property
     def stable(self) -> bool:
@@ -125,4 +149,4 @@ class SystemOrbit:
             return f"SystemOrbit(not converged: {self.message})"
         return (f"SystemOrbit(period={self.period}, z in [{self.z_min:.6g}, {self.z_max:.6g}], "
                 f"|mu|max={np.max(np.abs(self.multipliers)):.4g}, {self._stability()}, "
-                f"Liouville rel. error {self.liouville_error:.1e})")
+                f"Liouville rel. error {self.liouville_error:.1e}{'' if self.liouville_ok else ' FAILED'})")
