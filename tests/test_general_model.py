@@ -398,6 +398,8 @@ def test_a_contact_much_shorter_than_a_step_is_found(depth):
     ("mass = [[1.0]]", "mass = [[-1.0]]", "mass must be symmetric positive definite, got eigenvalue -1"),
     ("direction = [1.0]", "direction = [1.0, 0.0]", "clearance[0] direction must have length n = 1"),
     ("gap = [-1.0, 1.0]", "gap = [1.0, -1.0]", "gap must have lo < hi"),
+    ("gap = [-1.0, 1.0]", "gap = 1.0", "gap must be two numbers [lo, hi], got 1.0"),
+    ("gap = [-1.0, 1.0]", 'gap = "ab"', "gap must be two numbers [lo, hi], got 'ab'"),
     ("stiffness = {mean = 1.0, cos = [0.06]}", "stiffness = {low = 0.8, high = 1.1, high_fraction = 0.0}",
      "high_fraction must be in (0, 1), got 0.0"),
     ("stiffness = {mean = 1.0, cos = [0.06]}", "stiffness = {samples = [1.0, inf]}", "samples[1] must be finite, got inf"),

@@ -427,7 +427,7 @@ def system_from_toml(source) -> PiecewiseLinearSystem:
                              f"{sorted(_CLEARANCE_KEYS)}")
         if "direction" not in cl:
             raise ValueError(f"[[system.clearance]] {j} needs 'direction'")
-        parsed.append(Clearance(direction=cl["direction"], gap=tuple(cl.get("gap", (-1.0, 1.0))),
+        parsed.append(Clearance(direction=cl["direction"], gap=cl.get("gap", (-1.0, 1.0)),
                                 stiffness=cl.get("stiffness", 1.0), error=cl.get("error")))
     return PiecewiseLinearSystem(mass=table["mass"], damping=table.get("damping"), stiffness=table.get("stiffness"),
                                  omega=table["omega"], forcing=tuple(table.get("forcing", ())),
