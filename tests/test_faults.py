@@ -425,8 +425,7 @@ def test_a_stale_lock_is_taken_over_and_said(tmp_path, capsys):
     lock.write_text(json.dumps({"host": socket.gethostname(), "pid": gone.pid, "started": "2026-01-01T00:00:00Z"}))
     (tmp_path / ".run.0123abcd.partial.csv").write_text("t,u")  # its temporary, named as gearpair names them
     (tmp_path / ".run.notours.partial.csv").write_text("kept")  # not a name gearpair gives
-    argv = ["simulate", "--u0", "1.5", "--transient", "20", "--periods", "4", "--plot-periods", "4",
-            "--out", str(target)]
+    argv = ["simulate", "--u0", "1.5", "--transient", "20", "--periods", "4", "--out", str(target)]
     assert main(argv) == 0
     err = capsys.readouterr().err
     assert f"took over the stale lock of pid {gone.pid} on host {socket.gethostname()}" in err, err
@@ -513,3 +512,53 @@ def test_all_dask_workers_lost_stops_cleanly_and_the_store_resumes(tmp_path, clu
     serial = run(executor=SerialExecutor(), store=tmp_path / "serial.zarr")
     np.testing.assert_array_equal(resumed.labels, serial.labels)
     xr.testing.assert_identical(_load(store), _load(tmp_path / "serial.zarr"))
+
+
+# --------------------------------------------------------------------------- lock edge cases
+
+
+def test_a_link_to_a_store_being_written_meets_its_lock(tmp_path):
+    # The lock is keyed on the real path: a symbolic link to the target is the same target.
+    # Before, the link's name had a lock of its own and --resume through it ran beside the writer.
+    from gearpair.output import Output, TargetInUse
+
+    writer = Output(tmp_path / "w.zarr", (".zarr",))
+    try:
+        (tmp_path / "wl.zarr").symlink_to("w.zarr")
+        with pytest.raises(TargetInUse, match=f"is in use by pid {os.getpid()}"):
+            Output(tmp_path / "wl.zarr", (".zarr",), resume=True)
+        assert gearpair.output.lock_holder(tmp_path / "wl.zarr")["pid"] == os.getpid()
+    finally:
+        writer.release()
+    loop = tmp_path / "loop.zarr"
+    loop.symlink_to("loop.zarr")
+    with pytest.raises(ValueError, match="is a symbolic link that cannot be resolved"):
+        Output(loop, (".zarr",), resume=True)
+
+
+@pytest.mark.parametrize("pid, why", [("abc", "its pid 'abc' is not a process id"),
+                                      (0, "its pid 0 is not a process id"),  # os.kill(0, 0) succeeds
+                                      (-1, "its pid -1 is not a process id"),
+                                      (True, "its pid True is not a process id")])
+def test_a_lock_with_no_process_id_is_refused_as_unreadable(tmp_path, pid, why):
+    from gearpair.output import Output, TargetInUse, lock_holder
+
+    lock = tmp_path / ".run.csv.lock"
+    lock.write_text(json.dumps({"host": socket.gethostname(), "pid": pid}))
+    with pytest.raises(TargetInUse) as info:
+        Output(tmp_path / "run.csv", (".csv",))
+    assert f"which is not a lock gearpair can read ({why}): remove it" in str(info.value)
+    assert lock_holder(tmp_path / "run.csv") is None  # no live writer known
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".run.csv.lock"]
+
+
+def test_every_refusal_by_a_live_lock_says_how_to_clear_it(tmp_path):
+    # A same-host pid that is alive may be another program that reused a dead run's pid: the
+    # refusal must say what to remove if that run is gone (before: only other hosts' did).
+    from gearpair.output import Output, TargetInUse
+
+    lock = tmp_path / ".run.csv.lock"
+    lock.write_text(json.dumps({"host": socket.gethostname(), "pid": os.getppid()}))
+    with pytest.raises(TargetInUse) as info:
+        Output(tmp_path / "run.csv", (".csv",))
+    assert str(info.value).endswith(f"if that run is gone, remove {lock}")

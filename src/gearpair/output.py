@@ -36,13 +36,14 @@ import uuid
 import warnings
 from pathlib import Path
 
-__all__ = ["Output", "Outputs", "STORE_MARKER", "is_gearpair_store", "foreign_files", "TargetInUse",
+__all__ = ["Output", "Outputs", "STORE_MARKER", "RESULT_ATTR", "is_gearpair_store", "foreign_files", "TargetInUse",
            "StaleLockWarning", "LeftoverWarning", "lock_holder", "release_locks"]
 
 # A Zarr store gearpair wrote has this attribute (so --overwrite never replaces a user's folder).
 STORE_MARKER = "gearpair_store"
-# Every Dataset gearpair writes names its result type in this attribute (io.datasets.RESULT_ATTR).
-_RESULT_ATTR = "gearpair_result"
+# Every Dataset gearpair writes names its result type in this attribute (defined here, the lower
+# layer; io.datasets imports it).
+RESULT_ATTR = "gearpair_result"
 
 
 class TargetInUse(ValueError):
@@ -62,25 +63,46 @@ class LeftoverWarning(UserWarning):
 
 
 def _lock_path(target: Path) -> Path:
-    return target.with_name(f".{target.name}.lock")
+    """The lock file of ``target``, keyed on its real path: a symbolic link to a store being
+    written (or a path through a linked folder) meets the same lock as the store's own name.
+    A link that cannot be resolved (a loop) is refused: its lock could not be the writer's."""
+    target = Path(target)
+    try:
+        real = target.resolve()
+    except (OSError, RuntimeError) as exc:  # RuntimeError: a symlink loop (Python < 3.13)
+        raise ValueError(f"{target} is a symbolic link that cannot be resolved ({exc}): gearpair cannot tell "
+                         "which store it names, so it is not written through") from None
+    return real.with_name(f".{real.name}.lock")
 
 
 def _read_lock(path: Path) -> dict | None:
+    """The lock's document; None when there is none or it is not (yet) complete JSON."""
     try:
         doc = json.loads(path.read_text())
     except (OSError, ValueError):
         return None
-    return doc if isinstance(doc, dict) and {"host", "pid"} <= set(doc) else None
+    return doc if isinstance(doc, dict) else {}
 
 
-def _running(pid) -> bool:
+def _invalid(doc: dict) -> str:
+    """Why a complete lock document is not a lock gearpair wrote ("" when it is one)."""
+    if not isinstance(doc.get("host"), str):
+        return f"its host is {doc.get('host')!r}"
+    pid = doc.get("pid")
+    # A pid <= 0 is not a process: os.kill(0 or -1, 0) asks about a process group and succeeds.
+    if isinstance(pid, bool) or not isinstance(pid, int) or pid <= 0:
+        return f"its pid {pid!r} is not a process id"
+    return ""
+
+
+def _running(pid: int) -> bool:
     if os.name == "nt":  # os.kill(pid, 0) sends CTRL_C_EVENT there: no safe check, assume it runs
         return True
     try:
-        os.kill(int(pid), 0)
+        os.kill(pid, 0)
     except ProcessLookupError:
         return False
-    except (PermissionError, OverflowError, ValueError):
+    except (PermissionError, OverflowError):
         return True  # someone else's process (or a number we cannot ask about): assume alive
     return True
 
@@ -88,17 +110,26 @@ def _running(pid) -> bool:
 _HELD: dict[Path, "_Lock"] = {}  # this process's locks, by lock file
 
 
+def _stale(path: Path, doc: dict) -> bool:
+    """The one staleness rule of a valid lock document at ``path``: its holder is on this host
+    and no longer running (or is this process, which no longer holds it)."""
+    if doc["host"] != socket.gethostname():
+        return False  # another machine's process cannot be asked: only its user knows
+    if doc["pid"] == os.getpid():
+        return path not in _HELD  # left by an earlier run in this process
+    return not _running(doc["pid"])
+
+
 def _holder_text(doc: dict) -> str:
     return f"pid {doc['pid']} on host {doc['host']}" + (f" (since {doc['started']})" if doc.get("started") else "")
 
 
 def lock_holder(target) -> dict | None:
-    """The live writer of ``target`` (host, pid, started), or None when no run holds its lock."""
-    target = Path(target)
-    doc = _read_lock(_lock_path(target))
-    if doc is None:
-        return None
-    if doc["host"] == socket.gethostname() and not _running(doc["pid"]):
+    """The live writer of ``target`` (host, pid, started), or None when no run holds its lock
+    (none, a stale one, or one gearpair cannot read)."""
+    path = _lock_path(Path(target))
+    doc = _read_lock(path)
+    if not doc or _invalid(doc) or _stale(path, doc):
         return None
     return doc
 
@@ -115,27 +146,27 @@ class _Lock:
                                 "started": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
                                 "target": self.target.name})
 
-    def _stale(self, doc: dict) -> bool:
-        if doc["host"] != socket.gethostname():
-            return False  # another machine's process cannot be asked: only its user knows
-        if int(doc["pid"]) == os.getpid():
-            return self.path not in _HELD  # left by an earlier run in this process
-        return not _running(doc["pid"])
-
     def acquire(self) -> None:
         for _ in range(100):
             try:
                 fd = os.open(self.path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+            except PermissionError:  # the real folder of a linked target may not be ours to write
+                raise ValueError(f"{self.option} {self.target}: cannot create its lock {self.path} (permission "
+                                 "denied)") from None
             except FileExistsError:
                 doc = _read_lock(self.path)
                 if doc is None:  # being written this instant by its creator, or not a lock of ours
                     time.sleep(0.02)
                     continue
-                if not self._stale(doc):
-                    again = "" if doc["host"] == socket.gethostname() else (
-                        f"; if that run is gone, remove {self.path}")
+                why = _invalid(doc) if doc else "it is not a lock document"
+                if why:
+                    raise TargetInUse(f"{self.option} {self.target} is locked by {self.path}, which is not a lock "
+                                      f"gearpair can read ({why}): remove it if no gearpair run is writing the "
+                                      "target")
+                if not _stale(self.path, doc):
+                    # Also on this host: the pid may have been reused by another program.
                     raise TargetInUse(f"{self.option} {self.target} is in use by {_holder_text(doc)}: "
-                                      f"another gearpair run is writing it{again}")
+                                      f"another gearpair run is writing it; if that run is gone, remove {self.path}")
                 self._take_over(doc)
                 continue
             with os.fdopen(fd, "w") as fh:
@@ -241,7 +272,7 @@ def is_gearpair_store(path: Path) -> bool:
 def _is_gearpair_zarr(path: Path) -> bool:
     """A store, or a Zarr Dataset gearpair wrote (its attributes name the result type)."""
     attrs = _root_attrs(path) if path.is_dir() else {}
-    return STORE_MARKER in attrs or _RESULT_ATTR in attrs
+    return STORE_MARKER in attrs or RESULT_ATTR in attrs
 
 
 class Output:

@@ -37,12 +37,12 @@ from ..encoding import (PERIOD_ATTRS, PHYSICAL_ORDERS, PHYSICAL_QUANTITIES, PHYS
                         Status, describe, model_from_document, period_or_none, status_codes, statuses_from_codes,
                         type_code, type_codes, type_from_code, types_from_codes)
 from ..options import FIELDS, WindowOptions
+from ..output import RESULT_ATTR
 from ..results import (Attractor, BasinsOfAttraction, BifurcationDiagram, Branch, Crossings, LyapunovExponents,
                        ParameterMap, PeriodicOrbit, ResponseDiagram, SpecialPoint, SteadyState, Trajectory)
 
 __all__ = ["to_dataset", "from_dataset", "to_dataframe", "open", "RESULT_ATTR", "IncompleteResult"]
 
-RESULT_ATTR = "gearpair_result"
 _FLAGS = {"type": TYPE_ATTRS, "status": STATUS_ATTRS, "period": PERIOD_ATTRS}
 
 
