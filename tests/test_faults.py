@@ -130,6 +130,12 @@ def test_a_damaged_chunk_is_refused_by_open_and_computed_again_by_resume(tmp_pat
     name = "chunk_done" if damage == "flag" else "period"
     with pytest.raises(StoreError, match=f"chunk 1 does not match its digest .*'{name}'"):
         gearpair.open(store)
+    if damage in ("truncate", "flag"):
+        # The refusal promises that verify=False reads it: the chunk that does not decode is
+        # then missing, as what was never computed is (before: "cannot be read as a Zarr store").
+        with pytest.warns(IncompleteResult, match="7 of 8 chunks were computed"):
+            unchecked = gearpair.open(store, verify=False)
+        assert not unchecked.computed[1].any() and np.delete(unchecked.computed, 1, axis=0).all()
     assert main(GRID + ["--out", str(store), "--resume"]) == 0
     err = capsys.readouterr().err
     assert "chunk 1 did not verify" in err and "computed again" in err, err

@@ -569,7 +569,8 @@ def open(path, *, verify: bool = True):  # noqa: A001 - gearpair.open reads a fi
         ``result.to_xarray().to_netcdf(...)``.
     verify : bool
         Check a store before reading it (default). False reads it as it is: nothing checked,
-        but what was never computed still missing.
+        but what was never computed still missing, and so is every unit held by a chunk that
+        does not decode (a truncated or garbled file).
 
     Returns
     -------
@@ -604,7 +605,12 @@ def open(path, *, verify: bool = True):  # noqa: A001 - gearpair.open reads a fi
         try:
             # The files as they are, not the consolidated copy: what was verified is what is read.
             with xr.open_zarr(path, consolidated=False, chunks=None) as ds:  # numpy, not dask: one read per array
-                ds = ds.load()
+                try:
+                    ds = ds.load()
+                except Exception:  # noqa: BLE001 - a chunk that does not decode
+                    if not store:
+                        raise
+                    ds = _load_undamaged(ds)  # verify=False only: verify_store names such a chunk
         except Exception as exc:  # noqa: BLE001 - zarr and xarray raise many kinds
             raise ValueError(f"{path} cannot be read as a Zarr store ({type(exc).__name__}: "
                              f"{' '.join(str(exc).split())[:120]}): {expected}") from None
@@ -625,6 +631,42 @@ def open(path, *, verify: bool = True):  # noqa: A001 - gearpair.open reads a fi
             return _grid_store(ds)
         return from_dataset(ds)
     return _open_store(path, ds, check)
+
+
+def _load_undamaged(ds):
+    """A store's Dataset read chunk by chunk along its first axis: the units a chunk that does not
+    decode holds are flagged not done (``done`` / ``chunk_done`` 0), so that they read as missing,
+    as what was never computed does."""
+    grid = "chunk_done" in ds.variables
+    flags = "chunk_done" if grid else "done"
+    rows = int(ds.attrs.get("rows_per_chunk", 1)) if grid else 1
+    bad_units: set[int] = set()
+    loaded = {}
+    for name, var in ds.variables.items():
+        if name in ds.indexes:
+            continue  # index coordinates are read when the store opens
+        try:
+            loaded[name] = var.load().values
+            continue
+        except Exception:  # noqa: BLE001 - read it chunk by chunk
+            pass
+        step = int((var.encoding.get("chunks") or (1,))[0]) or 1
+        values = np.zeros(var.shape, dtype=var.dtype) if var.dtype.kind != "f" else np.full(var.shape, np.nan)
+        for a in range(0, var.shape[0], step):
+            try:
+                values[a:a + step] = var[a:a + step].values
+            except Exception:  # noqa: BLE001 - this chunk does not decode: its units are missing
+                bad_units.update(range(a // rows, -(-min(a + step, var.shape[0]) // rows))
+                                 if name != flags else range(a, min(a + step, var.shape[0])))
+        loaded[name] = values
+    ds = ds.copy(deep=False)
+    for name, values in loaded.items():
+        ds[name] = ds[name].copy(data=values)
+    if bad_units and flags in ds:
+        done = np.array(ds[flags].values)
+        done[sorted(k for k in bad_units if k < done.size)] = 0
+        ds[flags] = ds[flags].copy(data=done)
+    return ds
 
 
 def _open_store(path, ds, check):
