@@ -7,6 +7,8 @@ rules that the issue names: coordinates as coordinates, units and long_name on e
 Conventions, the version, the command line, and no global attribute named like a coordinate.
 """
 
+import dataclasses
+
 import matplotlib
 import numpy as np
 import pytest
@@ -139,6 +141,28 @@ def test_every_grid_result_is_cf_and_incomplete_ones_say_so(tmp_path):
     ds = b.to_xarray()
     _cf(ds)
     assert ds.attrs["complete"] == 1 and "computed" not in ds
+    # A complete result declares no fill: its files are as before (ints stay ints when read).
+    ds.to_netcdf(tmp_path / "complete.nc", engine="scipy")
+    with xr.open_dataset(tmp_path / "complete.nc", engine="scipy") as back:
+        assert back["period"].dtype.kind == "i" and back["type"].dtype.kind == "i"
+    # Incomplete (as read from an interrupted store): what was never computed is missing for a
+    # plain xarray reader of the file (before: period 0 "not periodic", type 0, status 0 there).
+    computed = np.array([[False, False], [True, True]])
+    part = dataclasses.replace(b, computed=computed, labels=np.ma.masked_array(b.labels, mask=~computed),
+                               period=np.ma.masked_array(b.period, mask=~computed),
+                               types=np.where(computed, b.types, None))
+    ds = part.to_xarray()
+    _cf(ds)
+    ds.to_netcdf(tmp_path / "part.nc", engine="scipy")
+    with xr.open_dataset(tmp_path / "part.nc", engine="scipy") as plain:
+        for name in ("period", "type", "label"):
+            assert np.isnan(plain[name].values[0]).all(), name
+            np.testing.assert_array_equal(plain[name].values[1], ds[name].values[1])
+    back = gearpair.open(tmp_path / "part.nc")  # gearpair restores the result
+    assert not back.complete and back.types[0].tolist() == [None, None]
+    np.testing.assert_array_equal(back.computed, computed)
+    assert np.ma.allequal(back.period, part.period) and back.period.mask[0].all()
+    assert back.types[1].tolist() == list(b.types[1])
 
 
 def test_open_refuses_what_gearpair_did_not_write_naming_the_path(tmp_path):

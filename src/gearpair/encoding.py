@@ -85,6 +85,12 @@ TYPE_ATTRS = {"long_name": "motion type (paper sect. 3)", "flag_values": np.aran
 STATUS_ATTRS = {"long_name": "how the integration ended", "flag_values": np.arange(len(Status), dtype=np.int8),
                 "flag_meanings": " ".join(Status.from_code(c).name.lower() for c in range(len(Status)))}
 PERIOD_ATTRS = {"long_name": "period n of the Poincaré sequence in forcing periods, 0 if not periodic"}
+# What an incomplete result (a store not finished) puts where nothing was computed, in every int
+# code variable (period, type, status, label): the CF _FillValue, so that xarray and pandas
+# readers of the file see missing values and not period 0 ("not periodic"), status 0
+# ("success"), type 0 ("none"). Floats get NaN. A complete result declares no fill (its files are
+# as before); ``computed`` still says which values were.
+NOT_COMPUTED = -1
 
 
 def type_code(t: MotionType | None) -> int:

@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..encoding import (PERIOD_ATTRS, PHYSICAL_ORDERS, PHYSICAL_QUANTITIES, PHYSICAL_SPECTRUM, STATUS_ATTRS, TYPE_ATTRS,
+from ..encoding import (NOT_COMPUTED, PERIOD_ATTRS, PHYSICAL_ORDERS, PHYSICAL_QUANTITIES, PHYSICAL_SPECTRUM, STATUS_ATTRS, TYPE_ATTRS,
                         Status, describe, model_from_document, period_or_none, status_codes, statuses_from_codes,
                         type_code, type_codes, type_from_code, types_from_codes)
 from ..options import FIELDS, WindowOptions
@@ -66,6 +66,45 @@ def _computed_var(result, dims):
 def _computed(ds):
     """The computed mask a Dataset carries (None: all computed)."""
     return ds["computed"].values.astype(bool) if "computed" in ds else None
+
+
+def _grid_vars(ds):
+    """The data variables laid out on the ``computed`` mask's dims (first), with the mask
+    broadcast to each one's shape."""
+    mask = ds["computed"]
+    for name, var in ds.data_vars.items():
+        if name != "computed" and var.dims[:mask.ndim] == mask.dims:
+            yield var, np.broadcast_to(mask.values.astype(bool).reshape(mask.shape + (1,) * (var.ndim - mask.ndim)),
+                                       var.shape)
+
+
+def _mark_missing(ds):
+    """Never-computed values of an incomplete result's Dataset as CF missing values: NaN in the
+    floats, :data:`~gearpair.encoding.NOT_COMPUTED` (declared ``_FillValue``) in the int codes.
+    A complete result (no ``computed`` variable) is left as it is."""
+    if "computed" not in ds:
+        return ds
+    for var, computed in _grid_vars(ds):
+        if var.dtype.kind == "f":
+            var.values[~computed] = np.nan
+        elif var.dtype.kind == "i":
+            var.values[~computed] = NOT_COMPUTED
+            var.encoding["_FillValue"] = var.dtype.type(NOT_COMPUTED)
+    return ds
+
+
+def _unmark_missing(ds):
+    """The inverse for reading: the fill of never-computed int codes back to a valid code (0),
+    which the computed mask then masks (read with ``mask_and_scale=False``: the ints stay ints)."""
+    if "computed" not in ds:
+        return ds
+    ds = ds.copy(deep=True)
+    for var, computed in _grid_vars(ds):
+        if var.dtype.kind == "i":
+            var.values[~computed & (var.values == NOT_COMPUTED)] = 0
+        var.attrs.pop("_FillValue", None)
+        var.encoding.pop("_FillValue", None)
+    return ds
 
 
 def _filled(a, fill):
@@ -519,7 +558,7 @@ def to_dataset(result):
     make = _TO.get(type(result))
     if make is None:
         raise TypeError(f"no Dataset for a {type(result).__name__}; results: {', '.join(c.__name__ for c in _TO)}")
-    ds = make(result)
+    ds = _mark_missing(make(result))
     ds.attrs[RESULT_ATTR] = type(result).__name__
     return ds
 
@@ -529,7 +568,7 @@ def from_dataset(ds):
     kind = ds.attrs.get(RESULT_ATTR)
     if kind not in _FROM:
         raise ValueError(f"not a dataset gearpair wrote: its attribute {RESULT_ATTR!r} is {kind!r}")
-    return _FROM[kind](ds)
+    return _FROM[kind](_unmark_missing(ds))
 
 
 # The variables of each tabular result's table (one row per sample, point or grid point).
@@ -604,7 +643,8 @@ def open(path, *, verify: bool = True):  # noqa: A001 - gearpair.open reads a fi
             check = verify_store(path)
         try:
             # The files as they are, not the consolidated copy: what was verified is what is read.
-            with xr.open_zarr(path, consolidated=False, chunks=None) as ds:  # numpy, not dask: one read per array
+            # Unmasked, as a NetCDF file below: the fill of never-computed int codes stays an int.
+            with xr.open_zarr(path, consolidated=False, chunks=None, mask_and_scale=False) as ds:  # numpy, not dask
                 try:
                     ds = ds.load()
                 except Exception:  # noqa: BLE001 - a chunk that does not decode
@@ -618,7 +658,9 @@ def open(path, *, verify: bool = True):  # noqa: A001 - gearpair.open reads a fi
         if path.suffix.lower() == ".zarr":
             raise ValueError(f"{path} is a file, not a Zarr store: {expected}")
         try:
-            with xr.open_dataset(path, engine="scipy") as ds:
+            # Unmasked: an incomplete result's int codes keep their fill, which the computed mask
+            # reads as missing (masked would turn them into floats).
+            with xr.open_dataset(path, engine="scipy", mask_and_scale=False) as ds:
                 ds = ds.load()
         except Exception as exc:  # noqa: BLE001
             raise ValueError(f"{path} cannot be read as a NetCDF-3 file ({type(exc).__name__}: "
