@@ -187,7 +187,10 @@ def test_a_physical_sweep_store_keeps_its_attributes_and_opens_verified(tmp_path
 
     config = Path(__file__).parents[1] / "examples" / "spur-pair.toml"
     store = tmp_path / "sweep.zarr"
-    argv = ["bifurcation", "--config", str(config), "--range", "0.8", "0.82", "--points", "2", "--transient", "30",
+    # --speed-range, since issue 19b refuses --range (in Omega) for a model from gear data: these
+    # rpm are Omega 0.8 and 0.82 of this pair (its PhysicalScales).
+    argv = ["bifurcation", "--config", str(config), "--speed-range", "11353.5", "11637.3", "--points", "2",
+            "--transient", "30",
             "--periods", "8", "--no-progress", "--out", str(store)]
     assert main(argv) == 0
     d = gearpair.open(store)
