@@ -4,6 +4,7 @@ Each test compares against something independent: scipy (tests/scipy_general_ref
 which does not import gearpair), a closed form, Liouville's formula, or the eq. 2 path.
 """
 
+import dataclasses
 import math
 import sys
 from pathlib import Path
@@ -224,6 +225,42 @@ def test_presets_orbits_obey_liouville(name):
     assert o.liouville_error < 1e-9
 
 
+def test_a_free_modes_multiplier_just_under_one_is_neutral_not_stable():
+    # shaft_inertias has a free rigid rotation: its multiplier is 1 exactly (the mode has no
+    # stiffness and no damping), and this orbit's monodromy puts it at 1 - 2.6e-14 by round-off
+    # (the issue's repro). Within results.NEUTRAL_TOL of the unit circle it is neutral: the
+    # monodromy cannot tell it from 1, so it must not count as stable.
+    s = system_preset("shaft_inertias")
+    tr = simulate_system(s, transient=300, periods=2, samples_per_period=4)
+    o = find_system_orbit(s, guess=tr.y[0])
+    top = float(np.max(np.abs(o.multipliers)))
+    assert o.converged and abs(top - 1.0) < 1e-12
+    assert not o.stable
+    assert "neutral" in repr(o) and ", stable" not in repr(o)
+
+
+def test_liouville_is_checked_to_what_det_phi_can_be_known_to():
+    # The review's strongly damped oscillator: c = 4, always in the upper contact (k = 1; the
+    # orbit's z stays in [1.27, 1.33] > 1), so its multipliers are exp((-2 ± sqrt 3) T) in
+    # closed form. det Φ = exp(-4T) ~ 1e-18 is then known only to the round-off of Φ's
+    # entries (~1e-2) times eps, far above 1e-8 * det: the orbit is right and the check must
+    # not call it failed.
+    cl = Clearance((1.0,), (-1.0, 1.0), Fourier(1.0))
+    s = PiecewiseLinearSystem(mass=((1.0,),), damping=((4.0,),), stiffness=((0.0,),), omega=0.61,
+                              forcing=(Fourier(mean=0.3, cos=(0.075,)),), clearances=(cl,), start=(1.3, 0.0))
+    o = find_system_orbit(s)
+    T = 2 * math.pi / 0.61
+    assert o.converged and "Liouville" not in o.message and o.liouville_ok
+    np.testing.assert_allclose(abs(o.multipliers[0]), math.exp((-2 + math.sqrt(3)) * T), rtol=1e-9)
+    # A real failure stays visible: a lightly damped orbit (det ~ 0.36, Φ well conditioned)
+    # whose det is off by 1e-6 relative is 100 times outside LIOUVILLE_RTOL.
+    light = dataclasses.replace(s, damping=((0.1,),))
+    o2 = find_system_orbit(light)
+    assert o2.converged and o2.liouville_ok
+    bad = dataclasses.replace(o2, det=o2.det * (1 + 1e-6))
+    assert not bad.liouville_ok and "FAILED" in repr(bad)
+
+
 def _rect_fourier(low, high, frac, phase, order):
     n = np.arange(1, order + 1)
     a = (np.sin(2 * np.pi * n * (phase + frac)) - np.sin(2 * np.pi * n * phase)) / (np.pi * n)
@@ -361,6 +398,8 @@ def test_a_contact_much_shorter_than_a_step_is_found(depth):
     ("mass = [[1.0]]", "mass = [[-1.0]]", "mass must be symmetric positive definite, got eigenvalue -1"),
     ("direction = [1.0]", "direction = [1.0, 0.0]", "clearance[0] direction must have length n = 1"),
     ("gap = [-1.0, 1.0]", "gap = [1.0, -1.0]", "gap must have lo < hi"),
+    ("gap = [-1.0, 1.0]", "gap = 1.0", "gap must be two numbers [lo, hi], got 1.0"),
+    ("gap = [-1.0, 1.0]", 'gap = "ab"', "gap must be two numbers [lo, hi], got 'ab'"),
     ("stiffness = {mean = 1.0, cos = [0.06]}", "stiffness = {low = 0.8, high = 1.1, high_fraction = 0.0}",
      "high_fraction must be in (0, 1), got 0.0"),
     ("stiffness = {mean = 1.0, cos = [0.06]}", "stiffness = {samples = [1.0, inf]}", "samples[1] must be finite, got inf"),

@@ -33,16 +33,16 @@ from pathlib import Path
 
 import numpy as np
 
-from ..encoding import (PERIOD_ATTRS, PHYSICAL_ORDERS, PHYSICAL_QUANTITIES, PHYSICAL_SPECTRUM, STATUS_ATTRS, TYPE_ATTRS,
+from ..encoding import (NOT_COMPUTED, PERIOD_ATTRS, PHYSICAL_ORDERS, PHYSICAL_QUANTITIES, PHYSICAL_SPECTRUM, STATUS_ATTRS, TYPE_ATTRS,
                         Status, describe, model_from_document, period_or_none, status_codes, statuses_from_codes,
                         type_code, type_codes, type_from_code, types_from_codes)
 from ..options import FIELDS, WindowOptions
+from ..output import RESULT_ATTR
 from ..results import (Attractor, BasinsOfAttraction, BifurcationDiagram, Branch, Crossings, LyapunovExponents,
                        ParameterMap, PeriodicOrbit, ResponseDiagram, SpecialPoint, SteadyState, Trajectory)
 
 __all__ = ["to_dataset", "from_dataset", "to_dataframe", "open", "RESULT_ATTR", "IncompleteResult"]
 
-RESULT_ATTR = "gearpair_result"
 _FLAGS = {"type": TYPE_ATTRS, "status": STATUS_ATTRS, "period": PERIOD_ATTRS}
 
 
@@ -66,6 +66,45 @@ def _computed_var(result, dims):
 def _computed(ds):
     """The computed mask a Dataset carries (None: all computed)."""
     return ds["computed"].values.astype(bool) if "computed" in ds else None
+
+
+def _grid_vars(ds):
+    """The data variables laid out on the ``computed`` mask's dims (first), with the mask
+    broadcast to each one's shape."""
+    mask = ds["computed"]
+    for name, var in ds.data_vars.items():
+        if name != "computed" and var.dims[:mask.ndim] == mask.dims:
+            yield var, np.broadcast_to(mask.values.astype(bool).reshape(mask.shape + (1,) * (var.ndim - mask.ndim)),
+                                       var.shape)
+
+
+def _mark_missing(ds):
+    """Never-computed values of an incomplete result's Dataset as CF missing values: NaN in the
+    floats, :data:`~gearpair.encoding.NOT_COMPUTED` (declared ``_FillValue``) in the int codes.
+    A complete result (no ``computed`` variable) is left as it is."""
+    if "computed" not in ds:
+        return ds
+    for var, computed in _grid_vars(ds):
+        if var.dtype.kind == "f":
+            var.values[~computed] = np.nan
+        elif var.dtype.kind == "i":
+            var.values[~computed] = NOT_COMPUTED
+            var.encoding["_FillValue"] = var.dtype.type(NOT_COMPUTED)
+    return ds
+
+
+def _unmark_missing(ds):
+    """The inverse for reading: the fill of never-computed int codes back to a valid code (0),
+    which the computed mask then masks (read with ``mask_and_scale=False``: the ints stay ints)."""
+    if "computed" not in ds:
+        return ds
+    ds = ds.copy(deep=True)
+    for var, computed in _grid_vars(ds):
+        if var.dtype.kind == "i":
+            var.values[~computed & (var.values == NOT_COMPUTED)] = 0
+        var.attrs.pop("_FillValue", None)
+        var.encoding.pop("_FillValue", None)
+    return ds
 
 
 def _filled(a, fill):
@@ -519,7 +558,7 @@ def to_dataset(result):
     make = _TO.get(type(result))
     if make is None:
         raise TypeError(f"no Dataset for a {type(result).__name__}; results: {', '.join(c.__name__ for c in _TO)}")
-    ds = make(result)
+    ds = _mark_missing(make(result))
     ds.attrs[RESULT_ATTR] = type(result).__name__
     return ds
 
@@ -529,7 +568,7 @@ def from_dataset(ds):
     kind = ds.attrs.get(RESULT_ATTR)
     if kind not in _FROM:
         raise ValueError(f"not a dataset gearpair wrote: its attribute {RESULT_ATTR!r} is {kind!r}")
-    return _FROM[kind](ds)
+    return _FROM[kind](_unmark_missing(ds))
 
 
 # The variables of each tabular result's table (one row per sample, point or grid point).
@@ -569,7 +608,8 @@ def open(path, *, verify: bool = True):  # noqa: A001 - gearpair.open reads a fi
         ``result.to_xarray().to_netcdf(...)``.
     verify : bool
         Check a store before reading it (default). False reads it as it is: nothing checked,
-        but what was never computed still missing.
+        but what was never computed still missing, and so is every unit held by a chunk that
+        does not decode (a truncated or garbled file).
 
     Returns
     -------
@@ -603,8 +643,14 @@ def open(path, *, verify: bool = True):  # noqa: A001 - gearpair.open reads a fi
             check = verify_store(path)
         try:
             # The files as they are, not the consolidated copy: what was verified is what is read.
-            with xr.open_zarr(path, consolidated=False, chunks=None) as ds:  # numpy, not dask: one read per array
-                ds = ds.load()
+            # Unmasked, as a NetCDF file below: the fill of never-computed int codes stays an int.
+            with xr.open_zarr(path, consolidated=False, chunks=None, mask_and_scale=False) as ds:  # numpy, not dask
+                try:
+                    ds = ds.load()
+                except Exception:  # noqa: BLE001 - a chunk that does not decode
+                    if not store:
+                        raise
+                    ds = _load_undamaged(ds)  # verify=False only: verify_store names such a chunk
         except Exception as exc:  # noqa: BLE001 - zarr and xarray raise many kinds
             raise ValueError(f"{path} cannot be read as a Zarr store ({type(exc).__name__}: "
                              f"{' '.join(str(exc).split())[:120]}): {expected}") from None
@@ -612,7 +658,9 @@ def open(path, *, verify: bool = True):  # noqa: A001 - gearpair.open reads a fi
         if path.suffix.lower() == ".zarr":
             raise ValueError(f"{path} is a file, not a Zarr store: {expected}")
         try:
-            with xr.open_dataset(path, engine="scipy") as ds:
+            # Unmasked: an incomplete result's int codes keep their fill, which the computed mask
+            # reads as missing (masked would turn them into floats).
+            with xr.open_dataset(path, engine="scipy", mask_and_scale=False) as ds:
                 ds = ds.load()
         except Exception as exc:  # noqa: BLE001
             raise ValueError(f"{path} cannot be read as a NetCDF-3 file ({type(exc).__name__}: "
@@ -625,6 +673,42 @@ def open(path, *, verify: bool = True):  # noqa: A001 - gearpair.open reads a fi
             return _grid_store(ds)
         return from_dataset(ds)
     return _open_store(path, ds, check)
+
+
+def _load_undamaged(ds):
+    """A store's Dataset read chunk by chunk along its first axis: the units a chunk that does not
+    decode holds are flagged not done (``done`` / ``chunk_done`` 0), so that they read as missing,
+    as what was never computed does."""
+    grid = "chunk_done" in ds.variables
+    flags = "chunk_done" if grid else "done"
+    rows = int(ds.attrs.get("rows_per_chunk", 1)) if grid else 1
+    bad_units: set[int] = set()
+    loaded = {}
+    for name, var in ds.variables.items():
+        if name in ds.indexes:
+            continue  # index coordinates are read when the store opens
+        try:
+            loaded[name] = var.load().values
+            continue
+        except Exception:  # noqa: BLE001 - read it chunk by chunk
+            pass
+        step = int((var.encoding.get("chunks") or (1,))[0]) or 1
+        values = np.zeros(var.shape, dtype=var.dtype) if var.dtype.kind != "f" else np.full(var.shape, np.nan)
+        for a in range(0, var.shape[0], step):
+            try:
+                values[a:a + step] = var[a:a + step].values
+            except Exception:  # noqa: BLE001 - this chunk does not decode: its units are missing
+                bad_units.update(range(a // rows, -(-min(a + step, var.shape[0]) // rows))
+                                 if name != flags else range(a, min(a + step, var.shape[0])))
+        loaded[name] = values
+    ds = ds.copy(deep=False)
+    for name, values in loaded.items():
+        ds[name] = ds[name].copy(data=values)
+    if bad_units and flags in ds:
+        done = np.array(ds[flags].values)
+        done[sorted(k for k in bad_units if k < done.size)] = 0
+        ds[flags] = ds[flags].copy(data=done)
+    return ds
 
 
 def _open_store(path, ds, check):
