@@ -31,7 +31,7 @@ CLI = [sys.executable, "-m", "gearpair"]
 # Long enough per unit (0.1-0.5 s) that a stop lands mid-run, short enough for the suite.
 SWEEP = ["bifurcation", "--preset", "fig10", "--range", "0.227", "0.219", "--points", "20", "--transient", "3000",
          "--periods", "16", "--no-progress"]
-GRID = ["basins", "--points", "8", "6", "--transient", "2500", "--periods", "8", "--chunk-size", "6", "--workers",
+GRID = ["basins", "--u-points", "8", "--v-points", "6", "--transient", "2500", "--periods", "8", "--chunk-size", "6", "--workers",
         "1", "--no-progress"]
 
 
@@ -368,7 +368,7 @@ def test_two_runs_writing_one_new_store_one_wins_the_other_is_refused(tmp_path, 
     # naming the writer.
     store = tmp_path / "same.zarr"
     transients = ("2500", "2400")  # 2500 is the reference run's
-    runs = [subprocess.Popen(CLI + [*GRID[:5], t, *GRID[6:], "--out", str(store)], stdout=subprocess.PIPE,
+    runs = [subprocess.Popen(CLI + [*GRID[:6], t, *GRID[7:], "--out", str(store)], stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True) for t in transients]
     results = [(p.pid, *p.communicate(timeout=300), p.returncode) for p in runs]
     codes = sorted(r[3] for r in results)
@@ -387,7 +387,7 @@ def test_two_runs_writing_one_new_store_one_wins_the_other_is_refused(tmp_path, 
         xr.testing.assert_identical(_load(store), reference["grid"])
     else:
         alone = tmp_path / "alone.zarr"
-        assert main([*GRID[:5], transient, *GRID[6:], "--out", str(alone)]) == 0
+        assert main([*GRID[:6], transient, *GRID[7:], "--out", str(alone)]) == 0
         xr.testing.assert_identical(_load(store), _load(alone))
         shutil.rmtree(alone)
     assert gearpair.open(store).complete
@@ -397,7 +397,7 @@ def test_two_runs_writing_one_new_store_one_wins_the_other_is_refused(tmp_path, 
 def test_a_store_being_written_cannot_be_resumed_and_opens_as_incomplete_saying_so(tmp_path, capsys):
     store = tmp_path / "grid.zarr"
     # 32 chunks, each ten times the reference's work (about 1 s): stopped once the checks are made.
-    long = GRID[:2] + ["32"] + GRID[3:5] + ["25000"] + GRID[6:]
+    long = GRID[:2] + ["32"] + GRID[3:6] + ["25000"] + GRID[7:]
     proc = subprocess.Popen(CLI + long + ["--out", str(store)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True)
     try:
