@@ -56,6 +56,16 @@ def _figure(ncols: int = 1, width: float = 7.5, height: float = 4.6):
     return fig, axes
 
 
+def _suptitle(fig, title: str, fontsize: float = 9) -> None:
+    """The figure's title, each line wrapped to the figure's width: constrained layout does not
+    wrap a suptitle, and a long one was cut at the figure's edges. (DejaVu Sans averages about
+    0.55 em a character.)"""
+    import textwrap
+
+    chars = max(20, int(fig.get_figwidth() * 72 / (0.55 * fontsize)))
+    fig.suptitle("\n".join(textwrap.fill(line, chars) for line in title.split("\n")), fontsize=fontsize)
+
+
 def _draw_diagrams(ax, exact, approx=None, dots=None, xlim=None):
     """Exact branches coloured by type (special points marked); the paper's method as a pale
     band beneath them, so the exact colours and dashes stay visible and a gap between the two
@@ -106,7 +116,7 @@ def _response_figure(title: str, exact, approx=None, dots=None, zoom=None, secti
         if ok:
             axes[1].set_ylim(min(ok) - 0.1 * np.ptp(ok) - 0.05, max(ok) + 0.1 * np.ptp(ok) + 0.05)
         axes[1].set_title(f"Ω = {zoom[0]:g} to {zoom[1]:g} magnified", fontsize=8)
-    fig.suptitle(title, fontsize=9)
+    _suptitle(fig, title)
     return fig
 
 
