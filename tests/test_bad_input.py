@@ -654,6 +654,7 @@ def _api_cases():
         ("motion_type order", lambda: motion_type(2.0, 1.0), "u_min must be <= u_max"),
         ("motion_type text", lambda: motion_type("a", 1.0), "u_min must be a real number"),
         ("steady_state None", lambda: steady_state(None), "trajectory must be a Trajectory .* got NoneType"),
+        ("open verify text", lambda: __import__("gearpair").open(".", verify="yes"), "verify must be True or False, got 'yes'"),
         ("steady_state tol too loose", lambda: steady_state(simulate(fig5, **short), tol=1.0), r"tol must be finite and in \(0, 0.01\]"),
         ("classify tol", lambda: classify_poincare(np.zeros((4, 2)), tol=1e300), r"tol must be finite and in \(0, 0.01\]"),
         ("GearPair paper int", lambda: GearPair(zeta=0.1, omega=1.0, paper=5), "paper must be a dict .* got 5"),

@@ -33,6 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import _validate
 from ..encoding import (NOT_COMPUTED, PERIOD_ATTRS, PHYSICAL_ORDERS, PHYSICAL_QUANTITIES, PHYSICAL_SPECTRUM, STATUS_ATTRS, TYPE_ATTRS,
                         Status, describe, model_from_document, period_or_none, status_codes, statuses_from_codes,
                         type_code, type_codes, type_from_code, types_from_codes)
@@ -629,6 +630,7 @@ def open(path, *, verify: bool = True):  # noqa: A001 - gearpair.open reads a fi
     from ..output import is_gearpair_store
     from ..stores import verify_store
 
+    verify = _validate.flag("verify", verify)
     xr = _xr()
     path = Path(path)
     expected = "expected a .nc file or a .zarr store written by gearpair"
