@@ -43,10 +43,11 @@ import numpy as np
 from ._jit import jit, jit_inline, jit_leaf, refresh_stale_cache
 from .contract import (CHATTERING, CROSSINGS, DENSE, MAX_STEPS, N_COUNTERS, NOT_FINITE, REJECTED, RHS_EVALS,
                        STEP_TOO_SMALL, STEPS, SUCCESS)
-from .dop853 import dense_component
+from .dop853 import _error_norm, dense_component
 from .general_contract import GAP_HI, GAP_LO, K_CONST, K_SLOPE, MEAN
+from .integrator import _grow
 from .rhs import cos_sin_small, taylor_terms
-from .tableau import (A, C, D, E3, E5, ERROR_EXPONENT, MAX_FACTOR, MIN_FACTOR, N_STAGES, N_STAGES_DENSE,
+from .tableau import (A, C, D, ERROR_EXPONENT, MAX_FACTOR, MIN_FACTOR, N_STAGES, N_STAGES_DENSE,
                       ORDER_DENSE, SAFETY)
 
 _ZERO_SEGMENT = 1e-13
@@ -178,20 +179,7 @@ def _step(t, e, y, f_old, h, side, sg, omega, minv_c, minv_k, dirs, minv_d, gaps
     for i in range(ny):
         y_new[i] = ytmp[i]
         f_new[i] = K[N_STAGES, i]
-    err5 = 0.0
-    err3 = 0.0
-    for i in range(ny):
-        sc = atol + rtol * max(abs(y[i]), abs(y_new[i]))
-        e5 = 0.0
-        e3 = 0.0
-        for j in range(N_STAGES + 1):
-            e5 += E5[j] * K[j, i]
-            e3 += E3[j] * K[j, i]
-        err5 += (e5 / sc) ** 2
-        err3 += (e3 / sc) ** 2
-    if err5 == 0.0 and err3 == 0.0:
-        return 0.0
-    return abs(h) * err5 / math.sqrt((err5 + 0.01 * err3) * ny)
+    return _error_norm(y, y_new, K, h, rtol, atol)
 
 
 @jit_leaf
@@ -386,15 +374,6 @@ def _enter(t, e, y, side, sg, jx, target, omega, minv_c, minv_k, dirs, minv_d, g
             if z == lo or z == hi:
                 side[j] = _side_of(z, zd, zdd, lo, hi)
         _rhs(e, fv, y, side, sg, minv_c, minv_k, dirs, minv_d, gaps, seg_k, kt, dy)
-
-
-@jit
-def _grow(arr, size):
-    if size < arr.shape[0]:
-        return arr
-    bigger = np.empty(2 * arr.shape[0], dtype=arr.dtype)
-    bigger[: arr.shape[0]] = arr
-    return bigger
 
 
 @jit
